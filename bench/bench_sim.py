@@ -4,6 +4,7 @@ Prints two tables (markdown) for the seeded thesis sled (48 segments) and notes 
 noisy on a shared machine, so the process CPU time is printed too.
 
     .venv/bin/python bench/bench_sim.py [--end-time 9] [--speeds 10,25,50,80] [--convergence-speed 25]
+        [--laws isotropic,polynomial]
 """
 
 from __future__ import annotations
@@ -42,19 +43,21 @@ def window_for(end_time_s: float) -> tuple[float, float]:
     return (6.0, 9.0) if end_time_s >= 9.0 else (end_time_s * 2 / 3, end_time_s)
 
 
-def speed_table(rig: Type1Rig, speeds: list[float], end_time_s: float) -> None:
+def speed_table(rig: Type1Rig, speeds: list[float], end_time_s: float, laws: list[str]) -> None:
     print(f"\n### Cost per simulated second ({end_time_s:g} s runs, window {window_for(end_time_s)})\n")
     print(
-        "| speed km/h | status | step s | wall s / sim s | CPU s / sim s | mean torque Nm | spread Nm | "
+        "| connection | speed km/h | status | step s | wall s / sim s | CPU s / sim s | mean torque Nm | spread Nm | "
         "mean speed km/h | max joint distance from wrap path mm | divergence watch |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|")
-    for speed in speeds:
-        settings = SimSettings(speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s))
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for law, speed in ((law, speed) for law in laws for speed in speeds):
+        settings = SimSettings(
+            speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), connection_law=law
+        )
         s = simulate(rig, settings).summary
         sim = max(s["sim_time_s"], 1e-9)
         print(
-            f"| {speed:g} | {s['status']} | {s['step_s']:.3g} | {s['wall_time_s'] / sim:.2f} | "
+            f"| {law} | {speed:g} | {s['status']} | {s['step_s']:.3g} | {s['wall_time_s'] / sim:.2f} | "
             f"{s['cpu_time_s'] / sim:.2f} | {fmt(s['mean_torque_nm'])} | {fmt(s['torque_spread_nm'])} | "
             f"{fmt(s['mean_speed_kmh'])} | {s['max_path_deviation_mm']:.1f} | {s['cause'] or 'ok'} |",
             flush=True,
@@ -95,13 +98,16 @@ def main() -> None:
     parser.add_argument("--speeds", default="10,25,50,80")
     parser.add_argument("--convergence-speed", type=float, default=25.0)
     parser.add_argument("--skip-convergence", action="store_true")
+    parser.add_argument(
+        "--laws", default="isotropic", help="connection formulations to tabulate, e.g. isotropic,polynomial"
+    )
     args = parser.parse_args()
     print(
         f"machine: nproc={os.cpu_count()}, CPU {cpu_model()}, Python {platform.python_version()}, "
         f"load average {os.getloadavg()[0]:.1f} (shared with other work: wall times are noisy)"
     )
     rig = bench_rig()
-    speed_table(rig, [float(v) for v in args.speeds.split(",")], args.end_time)
+    speed_table(rig, [float(v) for v in args.speeds.split(",")], args.end_time, args.laws.split(","))
     if not args.skip_convergence:
         convergence_table(rig, args.convergence_speed, args.end_time)
 

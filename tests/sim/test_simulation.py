@@ -171,12 +171,6 @@ def test_returning_false_from_progress_cancels_within_one_callback(rig: Type1Rig
     assert 0 < events[-1].fraction < 0.2
 
 
-def test_linearised_connection_agrees_with_the_polynomial_at_small_stretch(baseline: SimResult) -> None:
-    linear = run(thesis_like_rig(), connection_law="linear")
-    assert linear.status == "succeeded"
-    assert linear.summary["mean_torque_nm"] == pytest.approx(baseline.summary["mean_torque_nm"], rel=0.05)
-
-
 def test_a_failing_progress_callback_is_raised_not_reported_as_divergence(rig: Type1Rig) -> None:
     def broken(event: ProgressEvent) -> bool:
         raise KeyError("viewer went away")

@@ -47,6 +47,7 @@ class FitRecord:
     date: str
     command: str
     evaluations: list[tuple[float, float]] = field(default_factory=list)
+    connection_law: str = SimSettings.model_fields["connection_law"].default  # the formulation fitted with
 
 
 def with_track_tension(rig: Type1Rig, tension_n: float) -> Type1Rig:

@@ -37,6 +37,16 @@ class ConnectionLaw:
     def longitudinal_force_n(self, stretch_m: float) -> float:
         return _clamped_poly(self.longitudinal_poly_n, self.stretch_range_m, stretch_m)
 
+    def longitudinal_force_array_n(self, stretch_m: np.ndarray) -> np.ndarray:
+        """``longitudinal_force_n`` for an array of stretches (m), vectorised."""
+        lo, hi = self.stretch_range_m
+        s_lo, s_hi = _end_slopes(self.longitudinal_poly_n, self.stretch_range_m)
+        u = np.asarray(stretch_m, dtype=float)
+        xc = np.clip(u, lo, hi)
+        return np.asarray(
+            _poly(self.longitudinal_poly_n, xc) + s_lo * np.minimum(u - lo, 0.0) + s_hi * np.maximum(u - hi, 0.0)
+        )
+
     def bending_moment_nm(self, angle_rad: float) -> float:
         return _clamped_poly(self.bending_poly_nm, BENDING_RANGE_RAD, angle_rad)
 

@@ -21,7 +21,14 @@ import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use
 import numpy as np
 
 from telasto.sim import contacts as ct
-from telasto.sim.connection import ConnectionLaw, make_symbolic_force_law, scaled_law
+from telasto.sim.chain import (
+    Chain,
+    add_connections,
+    isotropic_stiffness_n_per_m,
+    longitudinal_stiffness_n_per_m,
+    operating_tension_n,
+)
+from telasto.sim.connection import ConnectionLaw, scaled_law
 from telasto.sim.rig import Type1Rig
 from telasto.sim.settings import SimSettings
 from telasto.sim.wrapper import TrackWrap, rail_direction, static_stretch_m, wrap_track
@@ -31,7 +38,9 @@ BEARING_DAMPING_RATIO = 0.5
 BEARING_FRICTION_ZONE_RAD_S = 0.2  # rolling-resistance torque is regularised below this wheel speed
 OPERATING_TENSION_FACTOR = 3.0  # peak span tension relative to the static target, for the step estimate
 STEP_SAFETY = 0.6  # fraction of the undamped explicit stability limit (damping and contact shrink it)
+DAMPING_REFERENCE_SAFETY = 0.6  # the damping cap is taken at this fraction of the limit, whatever the step
 DAMPING_CAP_FRACTION = 0.25  # fraction of the explicit damping limit m / (2 h) a connection damper may use
+DAMPING_CAP_FRACTION_MAX = 0.5  # ... and never more than this at the run's own step
 
 
 @dataclass
@@ -54,20 +63,41 @@ class BuiltModel:
     segment_reference: np.ndarray
     notes: list[str] = field(default_factory=list)
     keep_alive: list[Any] = field(default_factory=list)
+    longitudinal_stiffness_n_per_m: float | None = None  # the linear formulations' joint stiffness
+    chain: Chain | None = None
+
+    def connection_force_n(self, stretch_m: np.ndarray) -> np.ndarray:
+        """Longitudinal force (N) of connections at ``stretch_m`` (m) in the formulation the model uses."""
+        if self.longitudinal_stiffness_n_per_m is not None:
+            return self.longitudinal_stiffness_n_per_m * np.asarray(stretch_m)
+        return self.law.longitudinal_force_array_n(np.asarray(stretch_m))
 
 
-def highest_frequency_rad_s(rig: Type1Rig, law: ConnectionLaw) -> float:
-    """Estimate of the model's highest natural angular frequency (rad/s), for the explicit step limit.
+def chain_stiffness_n_per_m(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> tuple[float, float]:
+    """(longitudinal, shear) joint stiffness (N/m) the step estimate must respect for the chosen formulation.
 
-    The extremes of a closed chain are the alternating modes: neighbours moving (or turning) against each
-    other. The longitudinal slope is taken at the stretch carrying ``OPERATING_TENSION_FACTOR`` x the target
-    tension.
+    ``isotropic``: the one joint stiffness in both directions. The RigidBodySpringDamper laws: the longitudinal
+    slope at the stretch carrying ``OPERATING_TENSION_FACTOR`` x the target tension (the polynomial stiffens,
+    span tensions peak above the static value) and the shear stiffness.
     """
-    tr = rig.track
-    half = 0.5 * tr.pitch_m
+    if settings.connection_law == "isotropic":  # one constant stiffness: no stiffening to allow for
+        k = isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+        return k, k
     tension = max(OPERATING_TENSION_FACTOR * rig.tensioner.target_tension_n, 1500.0)
     stretch = static_stretch_m(law.longitudinal_poly_n, tension)
     k_long = max(sum((i + 1) * c * stretch**i for i, c in enumerate(law.longitudinal_poly_n)), 0.0)
+    return k_long, law.shear_stiffness_n_per_m
+
+
+def highest_frequency_rad_s(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> float:
+    """Estimate of the model's highest natural angular frequency (rad/s), for the explicit step limit.
+
+    The extremes of a closed chain are the alternating modes: neighbours moving (or turning) against each
+    other; then the stiffest contact on a segment and the bearing springs on the lightest holder.
+    """
+    tr = rig.track
+    half = 0.5 * tr.pitch_m
+    k_long, k_shear = chain_stiffness_n_per_m(rig, settings, law)
     k_bend = max(law.bending_poly_nm[0], 0.0)
     k_contact = max(
         ct.linear_contact(c).stiffness_n_per_m
@@ -76,22 +106,25 @@ def highest_frequency_rad_s(rig: Type1Rig, law: ConnectionLaw) -> float:
     lightest_holder = min([rig.sprocket.mass_kg, *[w.mass_kg for w in rig.wheels]])
     omega_sq = [
         4.0 * k_long / tr.segment_mass_kg,
-        4.0 * law.shear_stiffness_n_per_m / tr.segment_mass_kg,
-        (4.0 * law.shear_stiffness_n_per_m * half**2 + 4.0 * k_bend) / tr.segment_inertia_kgm2,
+        4.0 * k_shear / tr.segment_mass_kg,
+        (4.0 * k_shear * half**2 + 4.0 * k_bend) / tr.segment_inertia_kgm2,
         2.0 * k_contact / tr.segment_mass_kg,
         BEARING_STIFFNESS_N_PER_M / lightest_holder,
     ]
     return math.sqrt(max(omega_sq))
 
 
-def stable_step_s(rig: Type1Rig, settings: SimSettings) -> float:
-    """The step to use: the settings' one, or (``step_s=None``) a safe fraction of the explicit limit."""
-    if settings.step_s is not None:
-        return settings.step_s
+def automatic_step_s(rig: Type1Rig, settings: SimSettings, safety: float | None = None) -> float:
+    """``safety`` (default ``STEP_SAFETY``) x the rig's explicit stability limit (s), whatever the settings ask."""
+    safety = STEP_SAFETY if safety is None else safety
     law = scaled_law(rig.track.connection, loop_frequency_hz(rig, settings))
-    limit = {"VelocityVerlet": 2.0, "RK44": 2.8}[settings.integrator] / highest_frequency_rad_s(rig, law)
-    step = STEP_SAFETY * limit
-    return float(min(max(math.floor(step * 1e6) / 1e6, 1e-6), 1e-3))
+    limit = {"VelocityVerlet": 2.0, "RK44": 2.8}[settings.integrator] / highest_frequency_rad_s(rig, settings, law)
+    return float(min(max(math.floor(safety * limit * 1e6) / 1e6, 1e-6), 1e-3))
+
+
+def stable_step_s(rig: Type1Rig, settings: SimSettings) -> float:
+    """The step to use: the settings' one, or (``step_s=None``) the automatic step."""
+    return settings.step_s if settings.step_s is not None else automatic_step_s(rig, settings)
 
 
 def effective_law(rig: Type1Rig, settings: SimSettings) -> tuple[ConnectionLaw, list[str]]:
@@ -100,26 +133,32 @@ def effective_law(rig: Type1Rig, settings: SimSettings) -> tuple[ConnectionLaw, 
     A viscous damper c on a body of mass m is stable in an explicit step h only while c < ~m / h; the Table 1
     damping (a 5 Hz viscous equivalent of the belt's hysteresis) is far above that for the high-frequency
     modes, so it is capped at ``DAMPING_CAP_FRACTION`` of the limit and the cap is reported (docs/physics.md).
+    The cap is set at a reference step (``DAMPING_REFERENCE_SAFETY`` of the limit), not at the run's step, so
+    the physics does not change with the step (a step-convergence check would otherwise measure the damping);
+    only a run step more than ``DAMPING_CAP_FRACTION_MAX / DAMPING_CAP_FRACTION`` times the reference lowers it.
     """
     law = scaled_law(rig.track.connection, loop_frequency_hz(rig, settings))
-    h = stable_step_s(rig, settings)
+    h_ref = automatic_step_s(rig, settings, DAMPING_REFERENCE_SAFETY)
+    h_run = stable_step_s(rig, settings)
     tr = rig.track
     half = 0.5 * tr.pitch_m
+
+    def cap(mass_like: float) -> float:  # c < fraction x m / (2 h), at the reference and at the run step
+        return min(DAMPING_CAP_FRACTION * mass_like / (2 * h_ref), DAMPING_CAP_FRACTION_MAX * mass_like / (2 * h_run))
+
     caps = {
-        "longitudinal_damping_ns_per_m": DAMPING_CAP_FRACTION * tr.segment_mass_kg / (2 * h),
-        "shear_damping_ns_per_m": DAMPING_CAP_FRACTION
-        * min(tr.segment_mass_kg / (2 * h), tr.segment_inertia_kgm2 / (2 * h * half**2)),
-        "bending_damping_nms_per_rad": DAMPING_CAP_FRACTION * tr.segment_inertia_kgm2 / (2 * h),
+        "longitudinal_damping_ns_per_m": cap(tr.segment_mass_kg),
+        "shear_damping_ns_per_m": cap(min(tr.segment_mass_kg, tr.segment_inertia_kgm2 / half**2)),
+        "bending_damping_nms_per_rad": cap(tr.segment_inertia_kgm2),
     }
+    h = max(h_ref, h_run * DAMPING_CAP_FRACTION / DAMPING_CAP_FRACTION_MAX)  # the step the caps amount to
     notes: list[str] = []
     changes: dict[str, Any] = {}
-    for name, cap in caps.items():
+    for name, limit in caps.items():
         value = getattr(law, name)
-        if value > cap:
-            changes[name] = cap
-            notes.append(
-                f"connection {name} capped at {cap:.4g} (rig {value:.4g}) for the explicit step {h:.3g} s"
-            )
+        if value > limit:
+            changes[name] = limit
+            notes.append(f"connection {name} capped at {limit:.4g} (rig {value:.4g}) for the explicit step {h:.3g} s")
     return replace(law, **changes), notes
 
 
@@ -143,20 +182,12 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     law, notes = effective_law(rig, settings)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
     segments, seg_markers, reference = _add_segments(mbs, rig, wrap)
-    keep_alive = [_add_connections(mbs, rig, settings, law, seg_markers)]
+    chain = add_connections(mbs, rig, settings, law, seg_markers)
     holders, holder_markers, bearings = _add_holders(mbs, rig, wrap, ground)
-    torque_load = mbs.AddLoad(
-        eii.LoadTorqueVector(markerNumber=holder_markers["sprocket"], loadVector=[0.0, 0.0, 0.0])
-    )
-    gravity = [
-        mbs.AddLoad(
-            eii.LoadMassProportional(
-                markerNumber=mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=b)),
-                loadVector=[0.0, -rig.gravity_m_s2, 0.0],
-            )
-        )
-        for b in segments[1]
-    ]
+    torque_load = _coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
+    # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
+    weight = rig.track.segment_mass_kg * rig.gravity_m_s2
+    gravity = [_coordinate_load(mbs, node, 1, -weight) for node in segments[0]]
     gc = ct.add_general_contact(mbs, rig, wrap, ground, seg_markers, holder_markers, phase)
     sensors = _add_sensors(mbs, rig, holders, bearings)
     mbs.Assemble()
@@ -176,7 +207,9 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         general_contact=gc,
         segment_reference=reference,
         notes=notes,
-        keep_alive=keep_alive,
+        keep_alive=[chain],
+        longitudinal_stiffness_n_per_m=longitudinal_stiffness_n_per_m(rig, settings, law),
+        chain=chain,
     )
 
 
@@ -205,49 +238,10 @@ def _add_segments(
     return (nodes, bodies), markers, np.array(wrap.segment_poses, dtype=float)
 
 
-def linear_matrices(law: ConnectionLaw, tension_n: float) -> tuple[np.ndarray, np.ndarray]:
-    """Stiffness and damping (6x6, joint frame) of the linearised connection: slopes at the tension."""
-    stretch = static_stretch_m(law.longitudinal_poly_n, tension_n)
-    k_long = sum((i + 1) * c * stretch**i for i, c in enumerate(law.longitudinal_poly_n))
-    stiffness = np.diag([k_long, law.shear_stiffness_n_per_m, 0.0, 0.0, 0.0, law.bending_poly_nm[0]])
-    damping = np.diag(
-        [
-            law.longitudinal_damping_ns_per_m,
-            law.shear_damping_ns_per_m,
-            0.0,
-            0.0,
-            0.0,
-            law.bending_damping_nms_per_rad,
-        ]
-    )
-    return stiffness, damping
-
-
-def _add_connections(
-    mbs: Any, rig: Type1Rig, settings: SimSettings, law: ConnectionLaw, markers: list[tuple[Any, Any]]
-) -> Any:
-    """One connection from each segment's rear joint to the next segment's front joint (closed loop).
-
-    ``polynomial``: the compiled Table 1 law; ``linear``: Exudyn's built-in linear law at the tangent slopes
-    (faster, loses the longitudinal nonlinearity).
-    """
-    if settings.connection_law == "linear":
-        stiffness, damping = linear_matrices(law, rig.tensioner.target_tension_n)
-        force_law: Any = 0
-    else:
-        stiffness, damping = np.zeros((6, 6)), np.zeros((6, 6))
-        force_law = make_symbolic_force_law(mbs, law)
-    n = len(markers)
-    for k in range(n):
-        mbs.AddObject(
-            eii.ObjectConnectorRigidBodySpringDamper(
-                markerNumbers=[markers[k][1], markers[(k + 1) % n][0]],
-                stiffness=stiffness,
-                damping=damping,
-                springForceTorqueUserFunction=force_law,
-            )
-        )
-    return force_law
+def _coordinate_load(mbs: Any, node: Any, coordinate: int, load: float) -> Any:
+    """A constant generalized force on one node coordinate (N along X/Y, Nm about Z)."""
+    marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
+    return mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
 
 
 def _bearing_damping(mass_kg: float) -> float:
@@ -259,9 +253,7 @@ def _add_holders(
 ) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
     """Sprocket and wheel bodies on bearing springs; the rear idler on the tensioner; bearing friction."""
     items = [("sprocket", rig.sprocket.center, rig.sprocket.mass_kg, rig.sprocket.inertia_kgm2, 0.0, False)]
-    items += [
-        (w.name, w.center, w.mass_kg, w.inertia_kgm2, w.bearing_torque_nm, w.on_tensioner) for w in rig.wheels
-    ]
+    items += [(w.name, w.center, w.mass_kg, w.inertia_kgm2, w.bearing_torque_nm, w.on_tensioner) for w in rig.wheels]
     ground_coord = mbs.AddMarker(
         eii.MarkerNodeCoordinate(
             nodeNumber=mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0, 0, 0])), coordinate=0
@@ -313,9 +305,7 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     stiffness = np.diag([t.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M, 0.0, 0.0, 0.0, 0.0])
     damping = np.diag([t.damping_ns_per_m, c_across, 0.0, 0.0, 0.0, 0.0])
     spring = mbs.AddObject(
-        eii.ObjectConnectorRigidBodySpringDamper(
-            markerNumbers=[anchor, marker], stiffness=stiffness, damping=damping
-        )
+        eii.ObjectConnectorRigidBodySpringDamper(markerNumbers=[anchor, marker], stiffness=stiffness, damping=damping)
     )
     mbs.AddLoad(
         eii.LoadForceVector(
@@ -325,9 +315,7 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     return spring
 
 
-def _add_sensors(
-    mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dict[str, Any]
-) -> dict[str, Any]:
+def _add_sensors(mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dict[str, Any]) -> dict[str, Any]:
     """Named, internally stored sensors: sprocket speed and the bearing (= contact) force of every holder."""
     ovt = exu.OutputVariableType
     idler = next((w.name for w in rig.wheels if w.on_tensioner), None)
@@ -346,8 +334,9 @@ def _add_sensors(
         kind = "idler_displacement" if name == idler else "holder_force"
         variable = ovt.DisplacementLocal if name == idler else ovt.Force
         sensors[f"{kind}_{name}"] = mbs.AddSensor(
-            eii.SensorObject(
-                objectNumber=connector, outputVariableType=variable, storeInternal=True, writeToFile=False
-            )
+            eii.SensorObject(objectNumber=connector, outputVariableType=variable, storeInternal=True, writeToFile=False)
         )
     return sensors
+
+
+_add_connections = add_connections  # the name other model builders (sim/vehicle) import

@@ -70,9 +70,8 @@ class Recorder:
         self._rail_e = np.subtract(built.rig.rail.rear, built.rig.rail.front)
         self._rail_e = self._rail_e / np.linalg.norm(self._rail_e)
         self._points = tension_points(built)
-        self._wheels = [
-            (w.name, built.mbs.GetNodeODE2Index(built.holder_nodes[w.name]) + 2) for w in built.rig.wheels
-        ]
+        self._next = np.roll(np.arange(self._n), -1)  # index of the following segment round the loop
+        self._wheels = [(w.name, built.mbs.GetNodeODE2Index(built.holder_nodes[w.name]) + 2) for w in built.rig.wheels]
         self.keys = SERIES_KEYS + tuple(f"{name}_speed_rad_s" for name, _ in self._wheels)
         v_ref = max(built.settings.max_speed_kmh() / 3.6, 2.0)
         mass = self._n * built.rig.track.segment_mass_kg
@@ -85,7 +84,7 @@ class Recorder:
         if (self.steps - 1) % self.built.settings.controller_every_steps == 0:  # steps 1, 1+n, 1+2n, ...
             omega = float(mbs.systemData.GetODE2Coordinates_t(copy=False)[self._spr + 2])
             self._torque = self.controller.update(t, omega if math.isfinite(omega) else 0.0)
-            mbs.SetLoadParameter(self.built.torque_load, "loadVector", [0.0, 0.0, self._torque])
+            mbs.SetLoadParameter(self.built.torque_load, "load", self._torque)
         if t + 1e-12 >= self._next_sample:
             self._next_sample += 1.0 / self.built.settings.sample_rate_hz
             if not self._sample(mbs, t):
@@ -99,21 +98,23 @@ class Recorder:
         q = np.asarray(mbs.systemData.GetODE2Coordinates(copy=False))
         qt = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
         n3 = 3 * self._n
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qt))):
+        if not (np.isfinite(q).all() and np.isfinite(qt).all()):
             return self._diverge(t, "non-finite state")
         poses = self.built.segment_reference + q[self._seg0 : self._seg0 + n3].reshape(self._n, 3)
         vel = qt[self._seg0 : self._seg0 + n3].reshape(self._n, 3)
-        track_speed = float(np.mean(vel[:, 0] * np.cos(poses[:, 2]) + vel[:, 1] * np.sin(poses[:, 2])))
+        axis = np.stack((np.cos(poses[:, 2]), np.sin(poses[:, 2])), axis=1)  # segment directions, computed once
+        track_speed = float(np.mean(np.einsum("ij,ij->i", vel[:, :2], axis)))
         omega = float(qt[self._spr + 2])
         energy = self._kinetic_energy(vel)
         if energy > self._energy_limit:
             return self._diverge(t, f"runaway kinetic energy {energy:.0f} J")
         if len(self.rows) % DEVIATION_CHECK_EVERY == 0:
-            deviation = float(np.max(self.built.wrap.path.distance_to(self._joints(poses))))
+            front = poses[:, :2] - (0.5 * self.built.rig.track.pitch_m) * axis
+            deviation = float(np.max(self.built.wrap.path.distance_to(front)))
             self.max_deviation_m = max(self.max_deviation_m, deviation)
             if deviation > self.built.settings.max_path_deviation_m:
                 return self._diverge(t, f"a segment left its path by {deviation * 1e3:.0f} mm")
-        tensions = self._tensions(poses)
+        tensions = self._tensions(poses, axis)
         idler = 0.0 if self._idler is None else float(q[self._idler : self._idler + 2] @ self._rail_e)
         r_eff = self.built.rig.controller.effective_radius_m
         self.rows.append(
@@ -137,26 +138,24 @@ class Recorder:
     def _kinetic_energy(self, vel: np.ndarray) -> float:
         tr = self.built.rig.track
         return float(
-            0.5 * tr.segment_mass_kg * np.sum(vel[:, :2] ** 2)
-            + 0.5 * tr.segment_inertia_kgm2 * np.sum(vel[:, 2] ** 2)
+            0.5 * tr.segment_mass_kg * np.sum(vel[:, :2] ** 2) + 0.5 * tr.segment_inertia_kgm2 * np.sum(vel[:, 2] ** 2)
         )
 
-    def _joints(self, poses: np.ndarray) -> np.ndarray:
-        """Front joint of every segment (x_m, z_m)."""
+    def _stretches(self, poses: np.ndarray, axis: np.ndarray) -> np.ndarray:
+        """Stretch (m) of every connection k (segment k -> k + 1) along segment k's axis."""
         half = 0.5 * self.built.rig.track.pitch_m
-        return poses[:, :2] - half * np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
-
-    def _tensions(self, poses: np.ndarray) -> dict[str, float]:
-        half = 0.5 * self.built.rig.track.pitch_m
-        axis = np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
         rear = poses[:, :2] + half * axis
-        front_next = np.roll(poses[:, :2] - half * axis, -1, axis=0)
-        stretch = np.sum((front_next - rear) * axis, axis=1)
-        law = self.built.law
+        front_next = (poses[:, :2] - half * axis)[self._next]
+        return np.asarray(np.einsum("ij,ij->i", front_next - rear, axis))
+
+    def _tensions(self, poses: np.ndarray, axis: np.ndarray) -> dict[str, float]:
+        """Longitudinal connection force (N) at the connection nearest each named point."""
+        rear = poses[:, :2] + (0.5 * self.built.rig.track.pitch_m) * axis
+        stretch = self._stretches(poses, axis)
         out = {}
         for name, point in self._points.items():
-            k = int(np.argmin(np.linalg.norm(rear - point, axis=1)))
-            out[name] = law.longitudinal_force_n(float(stretch[k]))
+            k = int(np.argmin(np.sum((rear - point) ** 2, axis=1)))
+            out[name] = float(self.built.connection_force_n(stretch[k : k + 1])[0])
         return out
 
     def _diverge(self, t: float, cause: str) -> bool:

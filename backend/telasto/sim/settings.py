@@ -26,14 +26,14 @@ class SimSettings(BaseModel):
     pose_rate_hz: float = Field(default=30.0, ge=1, le=240)
     progress_interval_s: float = Field(default=0.1, gt=0)
     controller_every_steps: int = Field(
-        default=2, ge=1, le=100, description="controller update period in steps"
+        default=4, ge=1, le=100, description="controller update period in steps (4: ~2.3 kHz, 230x its cut-off)"
     )
-    max_path_deviation_m: float = Field(
-        default=0.12, gt=0, description="a joint farther off its path diverged"
-    )
+    max_path_deviation_m: float = Field(default=0.12, gt=0, description="a joint farther off its path diverged")
     threads: int = Field(default=1, ge=1, le=64)
-    connection_law: Literal["polynomial", "linear"] = Field(
-        default="polynomial", description="segment connection: Table 1 polynomial, or linearised (faster)"
+    connection_law: Literal["isotropic", "linear", "polynomial"] = Field(
+        default="isotropic",
+        description="segment connection (sim/chain.py): isotropic joint spring at the Table 1 secant (fastest), "
+        "linearised joint-frame connector, or the Table 1 polynomial (reference, about twice the cost)",
     )
 
     @model_validator(mode="after")

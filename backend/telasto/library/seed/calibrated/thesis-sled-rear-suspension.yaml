@@ -1,23 +1,22 @@
 # Calibrated revision (telasto.sim.calibrate): fitted to the ONE measured type-1 point.
 # Fit record:
 #   parameter: subsystems.thesis-sled-rear-suspension.parameters.track_tension_n
-#   value: 158.2066218694929
+#   value: 151.0
 #   target_torque_nm: 12.673
-#   achieved_torque_nm: 12.725785250411322
+#   achieved_torque_nm: 12.67597519616639
 #   speed_kmh: 25.0
 #   window_s:
 #   - 6.0
 #   - 9.0
 #   end_time_s: 9.0
-#   date: '2026-12-13T11:41:53+00:00'
-#   command: python -m telasto.sim.calibrate --start 300,180
+#   date: '2026-12-13T12:59:09+00:00'
+#   command: python -m telasto.sim.calibrate --start 158.2,151
 #   evaluations:
-#   - track_tension_n: 300.0
-#     mean_torque_nm: 15.865106918854908
-#   - track_tension_n: 180.0
-#     mean_torque_nm: 13.163620888174224
-#   - track_tension_n: 158.2066218694929
-#     mean_torque_nm: 12.725785250411322
+#   - track_tension_n: 158.2
+#     mean_torque_nm: 12.824166238274648
+#   - track_tension_n: 151.0
+#     mean_torque_nm: 12.67597519616639
+#   connection_law: isotropic
 name: thesis-sled-rear-suspension
 type: subsystem
 template: rear_suspension
@@ -26,7 +25,7 @@ description: Rear suspension of the thesis sled with the template values (thesis
   Track tension calibrated to the measured type-1 point.
 parameters:
   track_tension_n:
-    value: 158.2
-    estimate: 'FITTED 2026-12-13T11:41:53+00:00: the type-1 rig at 25 km/h needs 12.673
-      Nm (measured, thesis 7.5.1); achieved 12.726 Nm, mean 6-9 s; command: python
-      -m telasto.sim.calibrate --start 300,180'
+    value: 151.0
+    estimate: 'FITTED 2026-12-13T12:59:09+00:00: the type-1 rig at 25 km/h needs 12.673
+      Nm (measured, thesis 7.5.1); achieved 12.676 Nm, mean 6-9 s; command: python
+      -m telasto.sim.calibrate --start 158.2,151'

@@ -1,0 +1,147 @@
+"""The segment connections of the track chain in Exudyn (thesis 4.1, Table 1): three formulations.
+
+Each connection joins the rear joint of one segment to the front joint of the next (closed loop). Exudyn plane:
+telasto (x, z) -> Exudyn (X, Y); angles about +Z.
+
+- ``isotropic`` (default, fastest): a zero-length Cartesian spring-damper at the joint with one stiffness in
+  every in-plane direction plus a bending spring on the two segments' angle coordinates. Table 1 gives the
+  same X value for the longitudinal and the shear stiffness, so one stiffness is the measured law linearised:
+  the secant of the polynomial at the operating tension (static target plus the centrifugal tension m' v^2 of
+  the fastest target speed), which reproduces the belt's mean stretch at speed. (Updating each joint's
+  secant from its own stretch during the run was tried: the switching pumps energy into the chain at the
+  tooth-mesh frequency, +66 % torque at 80 km/h; docs/physics.md.)
+- ``linear``: Exudyn's RigidBodySpringDamper in the joint frame with separate longitudinal (tangent slope at the
+  target tension), shear and bending stiffness.
+- ``polynomial``: the same connector with the compiled Table 1 polynomial (``connection.py``); the reference,
+  about twice as costly as ``isotropic``.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+import numpy as np
+
+from telasto.sim.connection import ConnectionLaw, make_symbolic_force_law
+from telasto.sim.rig import Type1Rig
+from telasto.sim.settings import SimSettings
+from telasto.sim.wrapper import static_stretch_m
+
+
+def linear_matrices(law: ConnectionLaw, tension_n: float) -> tuple[np.ndarray, np.ndarray]:
+    """Stiffness and damping (6x6, joint frame) of the linearised connection: slopes at the tension."""
+    stretch = static_stretch_m(law.longitudinal_poly_n, tension_n)
+    k_long = sum((i + 1) * c * stretch**i for i, c in enumerate(law.longitudinal_poly_n))
+    stiffness = np.diag([k_long, law.shear_stiffness_n_per_m, 0.0, 0.0, 0.0, law.bending_poly_nm[0]])
+    damping = np.diag(
+        [
+            law.longitudinal_damping_ns_per_m,
+            law.shear_damping_ns_per_m,
+            0.0,
+            0.0,
+            0.0,
+            law.bending_damping_nms_per_rad,
+        ]
+    )
+    return stiffness, damping
+
+
+def operating_tension_n(rig: Type1Rig, settings: SimSettings) -> float:
+    """Static target tension plus the centrifugal tension m' v^2 at the fastest target speed (N)."""
+    mass_per_m = rig.track.segment_mass_kg / rig.track.pitch_m
+    speed = settings.max_speed_kmh() / 3.6
+    return rig.tensioner.target_tension_n + mass_per_m * speed**2
+
+
+def isotropic_stiffness_n_per_m(law: ConnectionLaw, tension_n: float) -> float:
+    """Secant F(u)/u of the longitudinal polynomial at the stretch carrying ``tension_n``; k1 at zero tension."""
+    stretch = static_stretch_m(law.longitudinal_poly_n, tension_n)
+    if stretch <= 0.0:
+        return max(law.longitudinal_poly_n[0], law.shear_stiffness_n_per_m)
+    return tension_n / stretch
+
+
+def longitudinal_stiffness_n_per_m(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> float | None:
+    """The joint's constant longitudinal stiffness of the linear formulations (N/m); None for the polynomial."""
+    if settings.connection_law == "isotropic":
+        return isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+    if settings.connection_law == "linear":
+        return float(linear_matrices(law, rig.tensioner.target_tension_n)[0][0, 0])
+    return None
+
+
+@dataclass
+class Chain:
+    """What the connection builder made: the isotropic joint springs (in loop order) or the compiled law."""
+
+    joint_springs: list[Any] = field(default_factory=list)
+    force_law: Any = None  # must stay alive while the system runs (polynomial)
+
+
+def add_connections(
+    mbs: Any, rig: Type1Rig, settings: SimSettings, law: ConnectionLaw, markers: list[tuple[Any, Any]]
+) -> Chain:
+    """Add the closed loop of connections in the formulation ``settings.connection_law``.
+
+    ``markers`` are (front, rear) rigid-body markers of the segments in loop order.
+    """
+    if settings.connection_law == "isotropic":
+        k = isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+        return Chain(joint_springs=_add_isotropic(mbs, law, k, markers))
+    if settings.connection_law == "linear":
+        stiffness, damping = linear_matrices(law, rig.tensioner.target_tension_n)
+        force_law: Any = 0
+    else:
+        stiffness, damping = np.zeros((6, 6)), np.zeros((6, 6))
+        force_law = make_symbolic_force_law(mbs, law)
+    n = len(markers)
+    for k in range(n):
+        mbs.AddObject(
+            eii.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[markers[k][1], markers[(k + 1) % n][0]],
+                stiffness=stiffness,
+                damping=damping,
+                springForceTorqueUserFunction=force_law,
+            )
+        )
+    return Chain(force_law=force_law if settings.connection_law == "polynomial" else None)
+
+
+def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list[tuple[Any, Any]]) -> list[Any]:
+    """Joint springs on position markers plus bending springs on the angle coordinates (zero when straight).
+
+    The angle coordinate of a 2D rigid node is its rotation from the reference pose, so the bending spring's
+    offset removes the reference kink between neighbours (taken in (-pi, pi]: the loop's 2 pi is not a kink).
+    """
+    damping = min(law.longitudinal_damping_ns_per_m, law.shear_damping_ns_per_m)
+    n = len(markers)
+    springs = []
+    for k in range(n):
+        rear, front = mbs.GetMarker(markers[k][1]), mbs.GetMarker(markers[(k + 1) % n][0])
+        ends = [
+            mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=m["bodyNumber"], localPosition=list(m["localPosition"])))
+            for m in (rear, front)
+        ]
+        springs.append(
+            mbs.AddObject(
+                eii.ObjectConnectorCartesianSpringDamper(
+                    markerNumbers=ends, stiffness=[stiffness, stiffness, 0.0], damping=[damping, damping, 0.0]
+                )
+            )
+        )
+        nodes = [mbs.GetObject(m["bodyNumber"])["nodeNumber"] for m in (rear, front)]
+        angles = [float(mbs.GetNode(node)["referenceCoordinates"][2]) for node in nodes]
+        kink = math.remainder(angles[1] - angles[0], 2.0 * math.pi)
+        mbs.AddObject(
+            eii.ObjectConnectorCoordinateSpringDamper(
+                markerNumbers=[mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nd, coordinate=2)) for nd in nodes],
+                stiffness=law.bending_poly_nm[0],
+                damping=law.bending_damping_nms_per_rad,
+                offset=-kink,
+            )
+        )
+    return springs
+

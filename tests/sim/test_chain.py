@@ -1,0 +1,85 @@
+"""The segment-connection formulations (sim/chain.py) and the step-independent damping cap (sim/model.py)."""
+
+from __future__ import annotations
+
+import math
+
+import exudyn as exu
+import numpy as np
+import pytest
+from sim_rigs import thesis_like_rig
+from telasto.sim.chain import isotropic_stiffness_n_per_m, operating_tension_n
+from telasto.sim.model import automatic_step_s, build_model, effective_law
+from telasto.sim.rig import Type1Rig
+from telasto.sim.run import simulate
+from telasto.sim.settings import SimSettings
+from telasto.sim.wrapper import static_stretch_m
+
+
+def settings(**kwargs: object) -> SimSettings:
+    base: dict[str, object] = {"speed_kmh": 10.0, "end_time_s": 2.2, "window_s": (1.4, 2.2)}
+    return SimSettings(**(base | kwargs))
+
+
+def test_isotropic_stiffness_is_the_polynomial_secant_at_the_operating_tension(rig: Type1Rig) -> None:
+    law, _ = effective_law(rig, settings())
+    tension = operating_tension_n(rig, settings())
+    mass_per_m = rig.track.segment_mass_kg / rig.track.pitch_m
+    assert tension == pytest.approx(rig.tensioner.target_tension_n + mass_per_m * (10.0 / 3.6) ** 2)
+    k = isotropic_stiffness_n_per_m(law, tension)
+    # the linear spring carries the same tension at the same stretch as the Table 1 polynomial
+    assert k * static_stretch_m(law.longitudinal_poly_n, tension) == pytest.approx(tension, rel=1e-6)
+    assert isotropic_stiffness_n_per_m(law, 0.0) == law.longitudinal_poly_n[0]
+
+
+def test_bending_springs_carry_the_wrap_kink_and_nothing_on_straight_runs(rig: Type1Rig) -> None:
+    """At t = 0 each bending spring's moment is k_bend x (angle between its two segments), sign included."""
+    built = build_model(rig, settings())
+    mbs = built.mbs
+    poses = built.wrap.segment_poses
+    n = len(poses)
+    kinks = [math.remainder(poses[(k + 1) % n][2] - poses[k][2], 2 * math.pi) for k in range(n)]
+    moments = [
+        float(mbs.GetObjectOutput(i, exu.OutputVariableType.Force))
+        for i in range(mbs.systemData.NumberOfObjects())
+        if mbs.GetObject(i)["objectType"] == "ConnectorCoordinateSpringDamper"
+    ]
+    k_bend = rig.track.connection.bending_poly_nm[0]
+    assert len(moments) == n
+    assert moments == pytest.approx([k_bend * a for a in kinks], abs=1e-9)
+    assert any(abs(a) < 1e-9 for a in kinks) and any(abs(a) > 0.1 for a in kinks)  # both kinds are present
+
+
+def test_the_damping_cap_does_not_follow_the_step(rig: Type1Rig) -> None:
+    """Halving the step must not double the capped damping, or a convergence check measures the damping."""
+    auto = automatic_step_s(rig, settings())
+    law_auto, notes = effective_law(rig, settings())
+    law_half, _ = effective_law(rig, settings(step_s=auto / 2))
+    law_double, _ = effective_law(rig, settings(step_s=auto * 2))
+    law_quadruple, _ = effective_law(rig, settings(step_s=auto * 4))
+    capped = [note.split()[1] for note in notes]  # "connection <field> capped at ..."
+    assert capped  # the thesis-like damping is capped at all
+    assert law_half == law_auto == law_double  # twice the step still allows the same damper
+    for name in capped:  # beyond that the explicit limit at the run's own step lowers the cap, in proportion
+        assert getattr(law_quadruple, name) == pytest.approx(getattr(law_auto, name) / 2)
+
+
+@pytest.mark.parametrize("formulation", ["linear", "polynomial"])
+def test_the_fast_formulation_agrees_with_the_joint_frame_ones_at_low_speed(formulation: str) -> None:
+    """At 10 km/h the stretch stays small (tens of micrometres): every formulation gives the same torque."""
+    results = {
+        law: simulate(thesis_like_rig(), settings(connection_law=law)).summary
+        for law in ("isotropic", formulation)
+    }
+    assert all(r["status"] == "succeeded" for r in results.values())
+    fast, reference = (results[k]["mean_torque_nm"] for k in ("isotropic", formulation))
+    assert fast == pytest.approx(reference, rel=0.05)
+
+
+def test_recorded_tension_uses_the_stiffness_the_model_uses(rig: Type1Rig) -> None:
+    built = build_model(rig, settings())
+    stretch = np.array([1e-4, 2e-4])
+    k = isotropic_stiffness_n_per_m(built.law, operating_tension_n(rig, settings()))
+    assert built.connection_force_n(stretch) == pytest.approx(k * stretch)
+    poly = build_model(rig, settings(connection_law="polynomial"))
+    assert poly.connection_force_n(stretch) == pytest.approx([poly.law.longitudinal_force_n(u) for u in stretch])
