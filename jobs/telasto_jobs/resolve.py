@@ -32,7 +32,7 @@ def library_resolver(session: Session, assembly: str, revision: int | None) -> R
 
     try:
         row = service.get_revision(session, "assemblies", assembly, revision)
-        rig = service.load_rig(session, assembly, row.revision)
+        rig = service.load_rig(session, assembly, row.revision, vehicle=True)  # type 2/3: the full vehicle
     except NotFoundError as exc:
         raise JobNotFoundError(f"assembly {assembly!r}: {exc}") from exc
     except (LibraryError, ValueError) as exc:  # the design cannot be built: the user's input, not a crash

@@ -35,7 +35,12 @@ RigBuilder = Callable[[dict[str, Any]], Any]
 def simulate_runner(rig: Any, settings: Any, on_progress: ProgressCallback) -> Any:
     """The real simulation (imported lazily: Exudyn is only needed where jobs actually run)."""
     from telasto.sim.run import simulate
+    from telasto.sim.vehicle_rig import VehicleRig
 
+    if isinstance(rig, VehicleRig):  # type 2/3: the full vehicle (docs/vehicle.md)
+        from telasto.sim.vehicle.run import simulate_vehicle
+
+        return simulate_vehicle(rig, settings, on_progress)
     return simulate(rig, settings, on_progress)
 
 
@@ -47,8 +52,9 @@ def build_sim_settings(settings: dict[str, Any]) -> Any:
 
 def build_rig(rig: dict[str, Any]) -> Any:
     from telasto.sim.rig import Type1Rig
+    from telasto.sim.vehicle_rig import VehicleRig
 
-    return Type1Rig.model_validate(rig)
+    return VehicleRig.model_validate(rig) if "track_system" in rig else Type1Rig.model_validate(rig)
 
 
 def load_callable(spec: str) -> Callable[..., Any]:

@@ -1,4 +1,5 @@
-"""``telasto simulate``: run the type-1 rig of an assembly at one or more speeds and print a JSON summary.
+"""``telasto simulate``: run an assembly (type 1 rig, or the full vehicle for type 2/3) at one or more speeds
+and print a JSON summary (the full vehicle adds its outputs, docs/vehicle.md; ``--terrain``, ``--towing-force``).
 
 The assembly is resolved through the design library (database of the settings); without a usable database
 the seeded thesis sled ``thesis-sled-type1`` still resolves from the seed files. ``--out`` writes the time
@@ -30,6 +31,12 @@ SUMMARY_KEYS = (
     "max_path_deviation_mm",
     "notes",
 )
+VEHICLE_ASSEMBLIES = ("thesis-sled", "thesis-sled-snow")  # seeded type-2/-3 assemblies (no database needed)
+VEHICLE_KEYS = (  # docs/vehicle.md
+    "kind", "track_speed_kmh", "slip", "flat_slip", "motion_resistance_n", "drawbar_pull_n", "towing_force_n",
+    "ground_thrust_n", "ground_resistance_n", "ground_normal_n", "weight_n", "pitch_deg", "front_travel_mm",
+    "f_spring_compression_mm", "r_spring_compression_mm", "max_sinkage_mm",
+)  # fmt: skip
 
 
 def _error(message: str) -> Exception:
@@ -49,10 +56,13 @@ def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
     p.add_argument("--integrator", choices=("VelocityVerlet", "RK44"), default="VelocityVerlet")
     p.add_argument(
         "--connection-law",
-        choices=("polynomial", "linear"),
-        default="polynomial",
-        help="segment connection law (linear: faster, loses the longitudinal nonlinearity)",
+        choices=("isotropic", "linear", "polynomial"),
+        default="isotropic",
+        help="segment connection (isotropic: fastest, the default; polynomial: the Table 1 reference)",
     )
+    p.add_argument("--terrain", default=None, help="full vehicle: run on this terrain subsystem instead")
+    p.add_argument("--towing-force", type=float, default=0.0, help="full vehicle: towing force in N")
+    p.add_argument("--road-file", default=None, help="full vehicle on a hard road: an Adams road .rdf")
     p.add_argument("--out", default=None, help="write the time series to FILE (.parquet or .csv)")
     p.add_argument("--json", action="store_true", help="print JSON (the default output format)")
     p.set_defaults(func=cmd_simulate)
@@ -109,8 +119,17 @@ def make_settings(args: argparse.Namespace, speed_kmh: float) -> Any:
         raise _error(f"{option}: {first['msg']}") from exc
 
 
-def resolve_rig(assembly: str, revision: int | None) -> Any:
-    """The Type1Rig of an assembly revision: through the library database, else the seeded thesis sled."""
+def resolve_rig(
+    assembly: str,
+    revision: int | None,
+    terrain: str | None = None,
+    towing_n: float = 0.0,
+    road: str | None = None,
+) -> Any:
+    """The rig of an assembly revision (Type1Rig, or VehicleRig for type 2/3) through the library database,
+    else from the seed files (the seeded thesis assemblies)."""
+    if terrain is not None or towing_n or road is not None:
+        return _vehicle_options(resolve_rig(assembly, revision), terrain, towing_n, road)
     load_rig: Any = None
     with contextlib.suppress(ImportError):
         from telasto.library.service import load_rig
@@ -124,11 +143,38 @@ def resolve_rig(assembly: str, revision: int | None) -> Any:
         from telasto.library.to_rig import thesis_type1_rig
 
         return thesis_type1_rig()
+    if assembly in VEHICLE_ASSEMBLIES and revision in (None, 1):
+        from telasto.library.to_vehicle import seed_vehicle_rig
+
+        return seed_vehicle_rig(assembly)
     raise _error(f"--assembly {assembly}: unknown assembly (without a database only {THESIS_ASSEMBLY})")
 
 
 class _DatabaseUnavailableError(Exception):
     pass
+
+
+def _vehicle_options(rig: Any, terrain: str | None, towing_n: float, road: str | None) -> Any:
+    """Apply ``--terrain`` (from the seed library), ``--towing-force`` and ``--road-file`` to a vehicle rig."""
+    from telasto.library.resolve import ResolutionError
+    from telasto.library.seed_files import load_seed_library
+    from telasto.library.to_vehicle import road_from_file, vehicle_with_terrain
+    from telasto.sim.vehicle_rig import VehicleRig
+
+    if not isinstance(rig, VehicleRig):
+        raise _error("--terrain/--towing-force/--road-file: only for a full-vehicle (type 2/3) assembly")
+    if towing_n < 0:
+        raise _error("--towing-force: must be >= 0 N")
+    try:
+        rig = rig if terrain is None else vehicle_with_terrain(rig, load_seed_library(), terrain)
+    except ResolutionError as exc:
+        raise _error(f"--terrain {terrain}: {exc.reason}") from exc
+    if road is not None:
+        try:
+            rig = road_from_file(rig, road)
+        except (OSError, ValueError) as exc:  # TeimOrbitError and ResolutionError are ValueErrors
+            raise _error(f"--road-file {road}: {exc}") from exc
+    return rig.model_copy(update={"towing_force_n": towing_n})
 
 
 def _rig_from_database(load_rig: Any, assembly: str, revision: int | None) -> Any:
@@ -146,7 +192,7 @@ def _rig_from_database(load_rig: Any, assembly: str, revision: int | None) -> An
     except Exception as exc:  # no usable database: fall back to the seed files
         raise _DatabaseUnavailableError(str(exc)) from exc
     try:
-        return load_rig(session, assembly, revision)
+        return load_rig(session, assembly, revision, vehicle=True)
     except Exception as exc:  # library errors (not found, invalid) are the user's
         detail = getattr(exc, "problems", None)
         text = "; ".join(p.get("msg", "") for p in detail) if detail else str(exc)
@@ -180,14 +226,21 @@ def _out_path(base: str, speed: float, sweep: bool) -> Path:
 
 def run_one(rig: Any, args: argparse.Namespace, speed: float, sweep: bool) -> dict[str, Any]:
     from telasto.sim.run import simulate
+    from telasto.sim.vehicle.ground import NoBearingError
+    from telasto.sim.vehicle.placement import VehicleStartError
+    from telasto.sim.vehicle.run import simulate_vehicle
+    from telasto.sim.vehicle_rig import VehicleRig
     from telasto.sim.wrapper import WrapError
 
     settings = make_settings(args, speed)
+    vehicle = isinstance(rig, VehicleRig)
     try:
-        result = simulate(rig, settings)
+        result = simulate_vehicle(rig, settings) if vehicle else simulate(rig, settings)
     except WrapError as exc:
         raise _error(f"--assembly {args.assembly}: the track cannot be wrapped: {exc}") from exc
-    summary = {key: result.summary.get(key) for key in SUMMARY_KEYS}
+    except (NoBearingError, VehicleStartError) as exc:
+        raise _error(f"--assembly {args.assembly}: {exc}") from exc
+    summary = {key: result.summary.get(key) for key in SUMMARY_KEYS + (VEHICLE_KEYS if vehicle else ())}
     summary["speed_kmh"] = speed
     if args.out:
         path = _out_path(args.out, speed, sweep)
@@ -202,7 +255,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
         make_settings(args, speed)  # reject bad settings before any simulation
     if args.out and Path(args.out).suffix.lower() not in (".parquet", ".csv"):
         raise _error(f"--out {args.out}: use a .parquet or .csv file name")
-    rig = resolve_rig(args.assembly, args.revision)
+    rig = resolve_rig(args.assembly, args.revision, args.terrain, args.towing_force, args.road_file)
     summaries = [run_one(rig, args, speed, len(speeds) > 1) for speed in speeds]
     print(json.dumps(summaries if len(speeds) > 1 else summaries[0], indent=None))
     return 0 if all(s["status"] == "succeeded" for s in summaries) else 1

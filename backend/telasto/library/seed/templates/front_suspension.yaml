@@ -44,5 +44,7 @@ parameters:
   ski_bushing_stiffness_n_per_m: {value: 200000.0, unit: N/m, min: 0.0, max: 1.0e8, estimate: "rubber ski-leg bushing, order of magnitude"}
   ski_bushing_damping_ns_per_m: {value: 500.0, unit: N*s/m, min: 0.0, max: 1.0e6, estimate: "rubber bushing damping, order of magnitude"}
   ski_wheel_radius_mm: {value: 150.0, unit: mm, min: 20.0, max: 500.0, estimate: "validation wheel radius; ski bottoms sit ~810 mm below the origin in the road file (thesis figure 32, OFFSET Z = -0.81 m)"}
+  ski_contact_length_mm: {value: 800.0, unit: mm, min: 100.0, max: 2000.0, estimate: "running length of a trail ski's keel in contact with the snow (type 3); the thesis gives no ski geometry"}
+  ski_width_mm: {value: 160.0, unit: mm, min: 50.0, max: 400.0, estimate: "width of one trail ski's running surface (type 3); the thesis gives no ski geometry"}
 mounts:
   chassis: {direction: input, description: "the tunnel/bulkhead the arms hang from"}

@@ -1,0 +1,167 @@
+"""Per-step bookkeeping of a full-vehicle run: controller, straps, snow loads, sampling, divergence watch.
+
+Runs in the pre-step user function; reads the Exudyn state through a few vectorised calls. Frame: telasto side
+view (x rearward, z up); the vehicle drives towards -x, so its forward speed is -v_x of the chassis. The
+controller acts on the sprocket speed relative to the chassis and its reaction torque acts on the chassis.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Any
+
+import exudyn as exu
+import numpy as np
+
+from telasto.sim.controller import SpeedController
+from telasto.sim.vehicle.model import VehicleModel
+from telasto.sim.vehicle_rig import CHASSIS
+
+SETTLE_S = 0.5  # static settle under gravity, sprocket held, before the speed ramp starts
+MAX_PITCH_DEG = 45.0
+MAX_JOINT_GAP_M = 0.02  # a connection stretched this far is torn: the model diverged
+KEYS = (
+    "time_s",
+    "sprocket_torque_nm",
+    "track_speed_kmh",
+    "vehicle_speed_kmh",
+    "pitch_deg",
+    "chassis_z_mm",
+    "front_travel_mm",
+    "f_spring_mm",
+    "r_spring_mm",
+    "ground_normal_n",
+    "ground_thrust_n",
+    "ground_resistance_n",
+    "max_sinkage_mm",
+    "front_normal_n",
+    "front_resistance_n",
+    "contact_length_mm",
+    "belt_slip_speed_m_s",
+)
+
+
+class VehicleRecorder:
+    """Callable state of the pre-step user function of a vehicle run."""
+
+    def __init__(self, model: VehicleModel) -> None:
+        self.model, self.ground = model, model.ground
+        mbs, s = model.mbs, model.settings
+        self.controller = SpeedController(model.rig.track_system.controller, s.target_speed_kmh)
+        self.steps, self.last_time_s = 0, 0.0
+        self.diverged_at_s: float | None = None
+        self.cause: str | None = None
+        self.rows: list[list[float]] = []
+        self._next_sample = 0.0
+        self._torque = 0.0
+        self._n = len(model.segment_nodes)
+        self._seg0 = mbs.GetNodeODE2Index(model.segment_nodes[0])
+        self._idx = {name: mbs.GetNodeODE2Index(node) for name, node in model.nodes.items()}
+        self._springs = {f.name: f for f in model.rig.forces if f.kind == "spring_damper"}
+        self._start: dict[str, float] = {}
+
+    def pre_step(self, mbs: Any, t: float) -> bool:
+        self.steps += 1
+        self.last_time_s = t
+        qt = mbs.systemData.GetODE2Coordinates_t(copy=False)
+        if (self.steps - 1) % self.model.settings.controller_every_steps == 0:
+            omega = float(qt[self._idx["sprocket"] + 2] - qt[self._idx[CHASSIS] + 2])
+            self._torque = self.controller.update(t - SETTLE_S, omega if math.isfinite(omega) else 0.0)
+            drive, reaction = self.model.torque_loads
+            mbs.SetLoadParameter(drive, "loadVector", [0.0, 0.0, self._torque])
+            mbs.SetLoadParameter(reaction, "loadVector", [0.0, 0.0, -self._torque])
+        self._straps(mbs)
+        self.ground.apply(mbs, t, self.steps)
+        if t + 1e-12 >= self._next_sample:
+            self._next_sample += 1.0 / self.model.settings.sample_rate_hz
+            return self._sample(mbs, t)
+        return True
+
+    def _straps(self, mbs: Any) -> None:
+        pos = exu.OutputVariableType.Position
+        for mi, mj, li, lj, free, k in self.model.straps:
+            d = np.asarray(mbs.GetMarkerOutput(mj, pos))[:2] - np.asarray(mbs.GetMarkerOutput(mi, pos))[:2]
+            length = float(np.hypot(*d))
+            tension = k * (length - free) if length > free else 0.0
+            f = tension * d / max(length, 1e-12)
+            mbs.SetLoadParameter(li, "loadVector", [f[0], f[1], 0.0])
+            mbs.SetLoadParameter(lj, "loadVector", [-f[0], -f[1], 0.0])
+
+    def _sample(self, mbs: Any, t: float) -> bool:
+        q = np.asarray(mbs.systemData.GetODE2Coordinates(copy=False))
+        qt = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qt))):
+            return self._diverge(t, "non-finite state")
+        poses = self.model.segment_reference + q[self._seg0 : self._seg0 + 3 * self._n].reshape(self._n, 3)
+        gap = self._max_joint_gap(poses)
+        if gap > MAX_JOINT_GAP_M:
+            return self._diverge(t, f"a track connection stretched by {gap * 1e3:.0f} mm")
+        c = self._idx[CHASSIS]
+        pitch = math.degrees(self.model.placement.pitch_rad + float(q[c + 2]))
+        if abs(pitch) > MAX_PITCH_DEG:
+            return self._diverge(t, f"the vehicle pitched {pitch:.0f} deg")
+        omega = float(qt[self._idx["sprocket"] + 2] - qt[c + 2])
+        r_eff = self.model.rig.track_system.controller.effective_radius_m
+        self.rows.append(
+            [
+                t,
+                self._torque,
+                omega * r_eff * 3.6,
+                -float(qt[c]) * 3.6,
+                pitch,
+                float(q[c + 1]) * 1e3,
+                self._front_travel_mm(q),
+                self._spring_change_mm(mbs, "f_spring_damper"),
+                self._spring_change_mm(mbs, "r_spring_damper"),
+                *self.ground.totals(),
+            ]
+        )
+        return True
+
+    def _max_joint_gap(self, poses: np.ndarray) -> float:
+        half = 0.5 * self.model.rig.track_system.track.pitch_m
+        axis = np.column_stack([np.cos(poses[:, 2]), np.sin(poses[:, 2])])
+        rear = poses[:, :2] + half * axis
+        front_next = np.roll(poses[:, :2] - half * axis, -1, axis=0)
+        return float(np.max(np.linalg.norm(front_next - rear, axis=1)))
+
+    def _front_travel_mm(self, q: np.ndarray) -> float:
+        """Front ski/wheel bump travel (mm, + = compression): its move along the chassis z axis."""
+        c, f = self._idx[CHASSIS], self._idx["front"]
+        place, rig = self.model.placement, self.model.rig
+        angle = place.pitch_rad + float(q[c + 2])
+        rel = place.point(rig.front.center) + q[f : f + 2] - place.point(rig.chassis.cm) - q[c : c + 2]
+        z_local = -math.sin(angle) * rel[0] + math.cos(angle) * rel[1]
+        return float(z_local - (rig.front.center[1] - rig.chassis.cm[1])) * 1e3
+
+    def _spring_change_mm(self, mbs: Any, name: str) -> float:
+        """Compression (mm) of a linkage spring relative to its length at t = 0."""
+        spring = self._springs.get(name)
+        if spring is None:
+            return 0.0
+        pos = exu.OutputVariableType.Position
+        mi = self.model.point_markers[(spring.body_i, round(spring.i_at[0], 9), round(spring.i_at[1], 9))]
+        mj = self.model.point_markers[(spring.body_j, round(spring.j_at[0], 9), round(spring.j_at[1], 9))]
+        d = np.asarray(mbs.GetMarkerOutput(mj, pos))[:2] - np.asarray(mbs.GetMarkerOutput(mi, pos))[:2]
+        length = float(np.hypot(*d))
+        start = self._start.setdefault(name, length)
+        return (start - length) * 1e3
+
+    def _diverge(self, t: float, cause: str) -> bool:
+        self.diverged_at_s, self.cause = t, cause
+        return False
+
+    def outcome(self, solver_error: str | None) -> tuple[str, str | None]:
+        if self.cause is not None:
+            return "diverged", self.cause
+        if solver_error is not None:
+            self.diverged_at_s = self.last_time_s
+            return "diverged", solver_error
+        return "succeeded", None
+
+    def series(self) -> dict[str, np.ndarray]:
+        data = np.array(self.rows, dtype=float).reshape(-1, len(KEYS))
+        out = {key: data[:, i].copy() for i, key in enumerate(KEYS)}
+        # the run page plots the type-1 pair; here both are the drive speed omega_rel x pitch radius
+        out["sprocket_speed_kmh"] = out["track_speed_kmh"].copy()
+        return out
