@@ -2,7 +2,9 @@
 
 Prints jobs per minute and API latencies (submit, and reads while the queue is full) for team mode
 (PostgreSQL + Redis) and embedded mode (SQLite + SqliteHuey). Jobs use the test suite's fake runner (0.3
-simulated s in 3 steps of 10 ms wall) so the figures measure the queue, not Exudyn.
+simulated s in 3 steps of 10 ms wall) so the figures measure the queue, not Exudyn. Team mode needs a log-in:
+``Topology.start_api`` makes a user who is a member of the default project and an API token of theirs, and
+every request here sends it (``Authorization: Bearer``; ``Topology.headers``).
 
     .venv/bin/python bench/bench_jobs.py [--jobs 200] [--modes team,embedded]
 """
@@ -60,15 +62,22 @@ def embedded_urls(storage: Path) -> Iterator[tuple[str, str | None]]:
     yield f"sqlite:///{storage / 'telasto.db'}", None
 
 
-def read_while_busy(base: str, ids: list[int], stop: threading.Event, latencies: list[float]) -> None:
-    with httpx.Client(base_url=base, timeout=30) as client:
+def read_while_busy(
+    team: Topology, ids: list[int], stop: threading.Event, latencies: list[float], errors: list[BaseException]
+) -> None:
+    """Read a job and the job list in turn until ``stop``, recording each read's latency (or the error)."""
+    with httpx.Client(base_url=team.base_url, headers=team.headers, timeout=30) as client:
         index = 0
         while not stop.is_set():
             started = time.perf_counter()
-            if index % 2:
-                client.get("/api/jobs", params={"limit": 50}).raise_for_status()
-            else:
-                client.get(f"/api/jobs/{ids[index % len(ids)]}").raise_for_status()
+            try:
+                if index % 2:
+                    _checked(client.get("/api/jobs", params={"limit": 50}))
+                else:
+                    _checked(client.get(f"/api/jobs/{ids[index % len(ids)]}"))
+            except (BenchError, httpx.HTTPError) as exc:
+                errors.append(exc)
+                return
             latencies.append(time.perf_counter() - started)
             index += 1
             time.sleep(0.02)
@@ -90,25 +99,46 @@ def run_mode(mode: str, n_jobs: int) -> dict[str, float]:
             team.close()
 
 
+class BenchError(RuntimeError):
+    """The API refused a request of the benchmark (e.g. 401 without a token): the figures would be void."""
+
+
+def _checked(response: httpx.Response) -> httpx.Response:
+    """The response, or a ``BenchError`` naming the request, the status and the API's detail."""
+    if response.status_code >= 400:
+        raise BenchError(f"{response.request.method} {response.request.url.path}: {response.status_code} "
+                         f"{response.text[:300]}")  # fmt: skip
+    return response
+
+
+def succeeded(client: httpx.Client) -> int:
+    return int(_checked(client.get("/api/jobs", params={"state": "succeeded", "limit": 1})).json()["total"])
+
+
 def measure(team: Topology, n_jobs: int) -> dict[str, float]:
+    """Submit ``n_jobs`` at once, read while they run, and time until all succeeded."""
     submit_latencies: list[float] = []
     read_latencies: list[float] = []
     started = time.perf_counter()
-    with httpx.Client(base_url=team.base_url, timeout=30) as client:
+    with httpx.Client(base_url=team.base_url, headers=team.headers, timeout=30) as client:
         ids = []
         for _ in range(n_jobs):
             t0 = time.perf_counter()
             response = client.post("/api/jobs", json=RUN)
             submit_latencies.append(time.perf_counter() - t0)
-            ids.append(int(response.json()["id"]))
-        stop = threading.Event()
-        reader = threading.Thread(target=read_while_busy, args=(team.base_url, ids, stop, read_latencies))
+            ids.append(int(_checked(response).json()["id"]))
+        stop, errors = threading.Event(), []
+        reader = threading.Thread(target=read_while_busy, args=(team, ids, stop, read_latencies, errors))
         reader.start()
-        while client.get("/api/jobs", params={"state": "succeeded", "limit": 1}).json()["total"] < n_jobs:
-            time.sleep(0.25)
-        elapsed = time.perf_counter() - started
-        stop.set()
-        reader.join()
+        try:
+            while succeeded(client) < n_jobs and not errors:
+                time.sleep(0.25)
+        finally:
+            elapsed = time.perf_counter() - started
+            stop.set()
+            reader.join()
+    if errors:
+        raise BenchError(f"reads while busy: {errors[0]}")
     return {
         "jobs_per_min": n_jobs / elapsed * 60.0,
         "total_s": elapsed,
@@ -123,14 +153,22 @@ def measure(team: Topology, n_jobs: int) -> dict[str, float]:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--jobs", type=int, default=200)
-    parser.add_argument("--modes", default="team,embedded")
+    parser.add_argument("--jobs", type=int, default=200, help="jobs submitted at once (default 200)")
+    parser.add_argument("--modes", default="team,embedded", help="comma-separated: team (PostgreSQL + Redis, "
+                        "with a user and token), embedded (SQLite); default both")  # fmt: skip
     args = parser.parse_args()
+    if args.jobs < 1:
+        parser.error("--jobs: at least 1")
     header = f"{'mode':<9} {'jobs':>5} {'jobs/min':>9} {'total s':>8} {'submit p50/p99 ms':>18} "
     header += f"{'read p50/p99 ms':>16} {'reads':>6}"
     rows = []
     for mode in args.modes.split(","):
-        figures = run_mode(mode, args.jobs)
+        if mode not in ("team", "embedded"):
+            parser.error(f"--modes: '{mode}' is not team or embedded")
+        try:
+            figures = run_mode(mode, args.jobs)
+        except BenchError as exc:
+            raise SystemExit(f"bench ({mode} mode): {exc}") from exc
         rows.append(
             f"{mode:<9} {args.jobs:>5} {figures['jobs_per_min']:>9.0f} {figures['total_s']:>8.1f} "
             f"{figures['submit_p50_ms']:>8.1f} / {figures['submit_p99_ms']:<7.1f} "

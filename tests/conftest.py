@@ -21,6 +21,7 @@ from pathlib import Path
 import pytest
 from sqlalchemy import Engine, text
 from sqlalchemy.orm import Session
+from telasto.auth.service import ensure_builtin_projects
 from telasto.db.models import Base
 from telasto.db.session import make_engine, session_factory, upgrade_database
 
@@ -113,6 +114,7 @@ def postgres_engine(_postgres_schema_engine: Engine) -> Iterator[Engine]:
     tables = ", ".join(f'"{table.name}"' for table in Base.metadata.sorted_tables)
     with _postgres_schema_engine.begin() as connection:
         connection.execute(text(f"TRUNCATE {tables} RESTART IDENTITY CASCADE"))
+        ensure_builtin_projects(connection)  # rows of migration 0004 that every database starts with
 
 
 @pytest.fixture

@@ -4,11 +4,13 @@ from __future__ import annotations
 
 from functools import lru_cache
 from pathlib import Path
+from typing import Literal
 
 from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 REPO_ROOT = Path(__file__).resolve().parents[2]
+LOCAL_HOSTS = ("127.0.0.1", "localhost", "::1")
 
 
 class Settings(BaseSettings):
@@ -33,12 +35,26 @@ class Settings(BaseSettings):
     viewer_enabled: bool = Field(default=True, description="the server also starts the viser 3D view")
     prepare_database: bool = Field(default=True, description="upgrade the schema and seed designs on start")
     max_body_bytes: int = Field(default=2_000_000, ge=1024, description="largest accepted request body")
+    auth: Literal["auto", "required"] = Field(
+        default="auto", description="required: log-in on every route; auto: required in team mode only"
+    )
+    max_submissions_per_minute: int = Field(default=30, ge=1, description="job and study submissions per user")
+    max_end_time_s: float = Field(default=300.0, gt=0, le=600, description="longest simulated time per job, s")
+    max_wall_time_s: float = Field(default=3600.0, gt=0, description="longest wall time per job (worker), s")
+    max_study_jobs: int = Field(default=2000, ge=1, description="hard limit of jobs per study, even confirmed")
 
     @property
     def resolved_database_url(self) -> str:
         if self.database_url:
             return self.database_url
         return f"sqlite:///{self.storage_dir / 'telasto.db'}"
+
+    @property
+    def auth_required(self) -> bool:
+        """Team mode: a non-local bind, a PostgreSQL database, or ``auth=required``; embedded mode needs no log-in."""
+        if self.auth == "required":
+            return True
+        return self.host not in LOCAL_HOSTS or self.database_kind.startswith("postgres")
 
     @property
     def database_kind(self) -> str:

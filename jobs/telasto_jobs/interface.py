@@ -1,6 +1,8 @@
 """The job queue as the rest of telasto sees it: submit, cancel, look up, list, stream, download.
 
 Nothing outside ``telasto_jobs`` touches huey or the job tables; the API router and the CLI call these.
+Access follows the session's ``telasto.auth.access.Scope``: a job of a project the principal cannot read does
+not exist (404); submitting and cancelling need the ``run`` action of the project.
 """
 
 from __future__ import annotations
@@ -13,6 +15,7 @@ from typing import Any, Literal
 from pydantic import ValidationError
 from sqlalchemy import func, select, update
 from sqlalchemy.orm import Session
+from telasto.auth.access import READ, RUN, scope_of
 from telasto.config import Settings, get_settings
 from telasto.db.models_jobs import FINAL_STATES, JOB_STATES, Job, JobEvent
 
@@ -27,9 +30,15 @@ from telasto_jobs.storage import LocalResultStore, ResultKind, ResultStore, load
 from telasto_jobs.versions import exudyn_version, telasto_version
 
 __all__ = [
-    "JobError", "JobQueue", "Resolver", "cancel", "default_store", "events_after", "get", "library_resolver",
-    "list_jobs", "make_queue", "result_bytes", "submit", "to_public",
+    "JobError", "JobForbiddenError", "JobQueue", "Resolver", "cancel", "default_store", "events_after", "get",
+    "library_resolver", "list_jobs", "make_queue", "result_bytes", "submit", "to_public",
 ]  # fmt: skip
+
+class JobForbiddenError(JobError):
+    """The job (or project) is readable but the principal may not run or cancel jobs in it."""
+
+    status_code = 403
+
 
 LOG = logging.getLogger("telasto.jobs")
 DEFAULT_MAX_ATTEMPTS = 3
@@ -57,12 +66,14 @@ def validate_sim_settings(
         return
 
 
-def _find_reusable(session: Session, assembly_hash: str, settings_digest: str) -> Job | None:
+def _find_reusable(session: Session, assembly_hash: str, settings_digest: str, project_id: int) -> Job | None:
+    """An identical succeeded run of the same project (a result never crosses projects)."""
     query = (
         select(Job)
         .where(
-            Job.assembly_hash == assembly_hash, Job.settings_hash == settings_digest, Job.state == "succeeded"
-        )
+            Job.assembly_hash == assembly_hash, Job.settings_hash == settings_digest, Job.state == "succeeded",
+            Job.project_id == project_id,
+        )  # fmt: skip
         .order_by(Job.id.desc())
         .limit(1)
     )
@@ -77,24 +88,27 @@ def submit(
     queue: JobQueue | None = None,
     resolver: Resolver = library_resolver,
     settings_builder: SettingsBuilder = build_sim_settings,
+    max_end_time_s: float | None = None,
 ) -> Job:
     """Store the job (with everything that makes it reproducible) and enqueue it; commits.
 
     With ``request.reuse`` an identical earlier run (same assembly hash and settings) is reused: the new
     job is born ``succeeded`` and points at the original through ``reused_from``.
     """
+    project_id = runnable_project(session)
+    check_end_time(request.end_time_s, max_end_time_s)
     settings = request.sim_settings()
     validate_sim_settings(settings, settings_builder, tuple(request.solver or ()))
     resolved = resolver(session, request.assembly, request.revision)
     digest = settings_hash(settings)
-    source = _find_reusable(session, resolved.assembly_hash, digest) if request.reuse else None
+    source = _find_reusable(session, resolved.assembly_hash, digest, project_id) if request.reuse else None
     now = utcnow()
     job = Job(
         state="queued", priority=request.priority, assembly=request.assembly, revision=resolved.revision,
         assembly_hash=resolved.assembly_hash, settings=settings, settings_hash=digest, rig=resolved.rig,
         progress=0.0, sim_time_s=0.0, submitted_by=user, created_at=now, enqueued_at=now,
         telasto_version=telasto_version(), exudyn_version=exudyn_version(), attempts=0,
-        max_attempts=DEFAULT_MAX_ATTEMPTS, cancel_requested=False, event_seq=0,
+        max_attempts=DEFAULT_MAX_ATTEMPTS, cancel_requested=False, event_seq=0, project_id=project_id,
     )  # fmt: skip
     if source is not None:
         _copy_outcome(job, source, now)
@@ -106,6 +120,23 @@ def submit(
     if source is None:
         _enqueue(queue or make_queue(get_settings()), job)
     return job
+
+
+def runnable_project(session: Session) -> int:
+    """The project a new job goes to: the request's, if the principal may run jobs there."""
+    scope = scope_of(session)
+    if scope.project_id is None:
+        raise JobNotFoundError(f"project: no project named '{scope.project_name}'")
+    if not scope.can(RUN, scope.project_id):
+        raise JobForbiddenError(f"project: {scope.user} cannot run jobs in '{scope.project_name}'")
+    return scope.project_id
+
+
+def check_end_time(end_time_s: float, limit_s: float | None) -> None:
+    """The server's limit of simulated time per job (``Settings.max_end_time_s``)."""
+    limit = get_settings().max_end_time_s if limit_s is None else limit_s
+    if end_time_s > limit:
+        raise JobInputError("end_time_s", f"{end_time_s:g} s is more than the {limit:g} s this server allows")
 
 
 def _enqueue(queue: JobQueue, job: Job) -> None:
@@ -127,8 +158,9 @@ def _copy_outcome(job: Job, source: Job, now: Any) -> None:
 
 
 def get(session: Session, job_id: int) -> Job:
+    """The job, if it exists and the session's principal may read its project (404 otherwise)."""
     job = session.get(Job, job_id, populate_existing=True)
-    if job is None:
+    if job is None or not scope_of(session).can(READ, job.project_id):
         raise JobNotFoundError(f"job {job_id} does not exist")
     return job
 
@@ -136,16 +168,19 @@ def get(session: Session, job_id: int) -> Job:
 def cancel(session: Session, job_id: int, user: str) -> Job:
     """Cancel a queued job at once; ask a running one to stop (its worker notices within ~0.5 s). Commits."""
     job = get(session, job_id)
+    if not scope_of(session).can(RUN, job.project_id):
+        raise JobForbiddenError(f"job {job_id}: {user} cannot cancel jobs of this project")
     if job.state in FINAL_STATES:
         raise JobConflictError(
             f"job {job_id} is already {job.state}; only queued or running jobs can be cancelled"
         )
     error = f"cancelled by {user} before it started"
+    now = utcnow()
     queued = session.execute(
         update(Job)
         .execution_options(synchronize_session=False)
         .where(Job.id == job_id, Job.state == "queued")
-        .values(state="cancelled", finished_at=utcnow(), error=error)
+        .values(state="cancelled", finished_at=now, error=error, cancelled_by=user, cancelled_at=now)
     )
     if repository.rowcount(queued) == 1:
         repository.append_events(session, job_id, [("state", {"state": "cancelled", "error": error})])
@@ -154,7 +189,7 @@ def cancel(session: Session, job_id: int, user: str) -> Job:
             update(Job)
             .execution_options(synchronize_session=False)
             .where(Job.id == job_id, Job.state == "running")
-            .values(cancel_requested=True)
+            .values(cancel_requested=True, cancelled_by=user, cancelled_at=now)
         )
     session.commit()
     job = get(session, job_id)
@@ -179,11 +214,23 @@ def list_jobs(
         for column, value in ((Job.state, state), (Job.assembly, assembly), (Job.submitted_by, user))
         if value is not None
     ]
+    conditions.append(_project_condition(session))
     total = session.execute(select(func.count()).select_from(Job).where(*conditions)).scalar_one()
     page = session.execute(
         select(Job).where(*conditions).order_by(Job.id.desc()).limit(limit).offset(offset)
     ).scalars()
     return list(page), int(total)
+
+
+def _project_condition(session: Session) -> Any:
+    """Jobs of the named project (when the request named one), else of every project the principal reads."""
+    scope = scope_of(session)
+    if scope.explicit:
+        if scope.project_id is None:
+            raise JobNotFoundError(f"project: no project named '{scope.project_name}'")
+        return Job.project_id == scope.project_id
+    readable = scope.readable()
+    return Job.project_id.in_(readable) if readable is not None else Job.id.is_not(None)
 
 
 def events_after(session: Session, job_id: int, seq: int, limit: int = 500) -> list[JobEvent]:
@@ -222,5 +269,6 @@ def to_public(job: Job) -> JobPublic:
             "created_at": as_utc(job.created_at),
             "started_at": as_utc(job.started_at),
             "finished_at": as_utc(job.finished_at),
+            "cancelled_at": as_utc(job.cancelled_at),
         }
     )

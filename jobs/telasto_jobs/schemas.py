@@ -16,12 +16,12 @@ DEFAULT_WINDOW_S = (6.0, 9.0)
 
 
 class JobCreate(BaseModel):
-    """A run request: an assembly revision and the simulation settings."""
+    """A run request: an assembly revision and the simulation settings (every number finite)."""
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", allow_inf_nan=False)
 
     assembly: str = Field(min_length=1, max_length=200)
-    revision: int | None = Field(default=None, ge=1, description="latest revision when null")
+    revision: int | None = Field(default=None, ge=1, le=2**31 - 1, description="latest revision when null")
     speed_kmh: float | None = Field(default=None, gt=0, le=MAX_SPEED_KMH)
     speed_schedule: list[tuple[float, float]] | None = Field(
         default=None, min_length=1, max_length=1000, description="[[t_s, v_kmh], ...], t increasing"
@@ -97,6 +97,9 @@ class JobPublic(BaseModel):
     attempts: int
     cancel_requested: bool
     reused_from: int | None
+    project_id: int = Field(description="the project the job belongs to")
+    cancelled_by: str | None = Field(default=None, description="who asked for the cancel")
+    cancelled_at: datetime | None = None
 
 
 class JobList(BaseModel):

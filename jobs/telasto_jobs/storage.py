@@ -11,7 +11,7 @@ import os
 import tempfile
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any, Literal, Protocol
+from typing import Any, Literal, Protocol, get_args
 
 import numpy as np
 import pyarrow as pa
@@ -78,6 +78,11 @@ class LocalResultStore:
         self.root = root
 
     def path(self, job_id: int, kind: ResultKind) -> Path:
+        """The file of one result; only a job id (an int) and a known kind ever become part of the name."""
+        if isinstance(job_id, bool) or not isinstance(job_id, int) or job_id < 1:
+            raise ValueError(f"job_id: a result file is named by a positive integer id, got {job_id!r}")
+        if kind not in get_args(ResultKind):
+            raise ValueError(f"kind: one of {', '.join(get_args(ResultKind))}, got {kind!r}")
         return self.root / f"{job_id}.{kind}.parquet"
 
     def get(self, job_id: int, kind: ResultKind) -> bytes | None:
@@ -86,6 +91,7 @@ class LocalResultStore:
 
     def put(self, job_id: int, kind: ResultKind, data: bytes) -> None:
         """Atomic: write a temporary file in the same folder, fsync, rename over the final name."""
+        final = self.path(job_id, kind)  # checks the id and the kind before anything is written
         self.root.mkdir(parents=True, exist_ok=True)
         fd, tmp_name = tempfile.mkstemp(dir=self.root, prefix=f".{job_id}.{kind}.", suffix=".tmp")
         try:
@@ -93,7 +99,7 @@ class LocalResultStore:
                 handle.write(data)
                 handle.flush()
                 os.fsync(handle.fileno())
-            os.replace(tmp_name, self.path(job_id, kind))
+            os.replace(tmp_name, final)
         except BaseException:
             Path(tmp_name).unlink(missing_ok=True)
             raise

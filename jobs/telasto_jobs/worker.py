@@ -48,6 +48,25 @@ class WorkerConfig:
     lease_s: float = 10.0
     heartbeat_s: float = 0.5  # also how often the cancel flag is read: a cancel takes effect within ~0.5 s
     publish_interval_s: float = 0.2
+    max_wall_s: float | None = None  # Settings.max_wall_time_s: a longer run is stopped and failed
+
+
+class WallClock:
+    """The progress callback under a wall-time limit: returns False (stop) once the run took too long."""
+
+    def __init__(self, on_progress: Any, limit_s: float | None) -> None:
+        self.on_progress = on_progress
+        self.limit_s = limit_s
+        self.started = time.monotonic()
+        self.exceeded_after_s: float | None = None
+
+    def __call__(self, event: Any) -> bool | None:
+        elapsed = time.monotonic() - self.started
+        if self.limit_s is not None and elapsed > self.limit_s:
+            self.exceeded_after_s = elapsed
+            return False
+        result: bool | None = self.on_progress(event)
+        return result
 
 
 class LeaseKeeper(threading.Thread):
@@ -108,17 +127,17 @@ def execute_job(
         return None
     keeper = LeaseKeeper(sessions, job_id, config)
     publisher = ProgressPublisher(sessions, job_id, config.owner, config.publish_interval_s, keeper)
+    clock = WallClock(publisher.on_progress, config.max_wall_s)
     keeper.start()
     try:
-        outcome = _run(job, runner, publisher, settings_builder, rig_builder)
+        outcome = _run(job, runner, clock, settings_builder, rig_builder)
         publisher.flush()
     finally:
         keeper.stop()
     if keeper.lost.is_set() or publisher.lost:
         LOG.warning("job %s: lease lost; another worker takes over", job_id)
         return "lost"
-    if outcome.state == "cancelled" and not keeper.cancelled.is_set():
-        outcome = Outcome("failed", outcome.summary, "the simulation stopped itself without a cancel request")
+    outcome = _explain_stop(outcome, clock, keeper.cancelled.is_set())
     with sessions() as session:
         finished = repository.finish(
             session, job_id, config.owner, outcome, {"exudyn_version": exudyn_version()}
@@ -126,17 +145,27 @@ def execute_job(
     return outcome.state if finished else "lost"
 
 
+def _explain_stop(outcome: Outcome, clock: WallClock, cancel_requested: bool) -> Outcome:
+    """A run that stopped without a cancel request failed: over the wall-time limit, or by itself."""
+    if outcome.state != "cancelled" or (cancel_requested and clock.exceeded_after_s is None):
+        return outcome
+    if clock.exceeded_after_s is not None:
+        reason = f"wall time limit: stopped after {clock.exceeded_after_s:.1f} s (limit {clock.limit_s:g} s)"
+        return Outcome("failed", outcome.summary, reason)
+    return Outcome("failed", outcome.summary, "the simulation stopped itself without a cancel request")
+
+
 def _run(
     job: Job,
     runner: Runner,
-    publisher: ProgressPublisher,
+    on_progress: WallClock,
     settings_builder: SettingsBuilder,
     rig_builder: RigBuilder,
 ) -> Outcome:
     try:
         rig = rig_builder(job.rig)
         settings = settings_builder(job.settings)
-        result = runner(rig, settings, publisher.on_progress)
+        result = runner(rig, settings, on_progress)
     except Exception as exc:  # any failure of the run itself is the job's error, not the worker's
         LOG.info("job %s failed: %s", job.id, traceback.format_exc())
         return Outcome("failed", None, f"{type(exc).__name__}: {exc}")

@@ -50,13 +50,13 @@ def sessions(postgres_url: str) -> sessionmaker[Session]:
 
 
 def submit(team: Topology, **fields: Any) -> dict[str, Any]:
-    response = httpx.post(f"{team.base_url}/api/jobs", json={**RUN, **fields}, timeout=10)
+    response = httpx.post(f"{team.base_url}/api/jobs", json={**RUN, **fields}, headers=team.headers, timeout=10)
     assert response.status_code == 202, response.text
     return dict(response.json())
 
 
 def job(team: Topology, job_id: int) -> dict[str, Any]:
-    return dict(httpx.get(f"{team.base_url}/api/jobs/{job_id}", timeout=10).json())
+    return dict(httpx.get(f"{team.base_url}/api/jobs/{job_id}", headers=team.headers, timeout=10).json())
 
 
 def wait_until(condition: Any, timeout_s: float, what: str) -> None:
@@ -118,7 +118,7 @@ def test_cancel_stops_a_running_job_within_two_seconds(topology: Topology) -> No
     long_job = submit(topology, assembly="slow", end_time_s=30.0)["id"]
     wait_until(lambda: job(topology, long_job)["progress"] > 0, 20, "the job to run")
     asked = time.monotonic()
-    response = httpx.post(f"{topology.base_url}/api/jobs/{long_job}/cancel", timeout=10)
+    response = httpx.post(f"{topology.base_url}/api/jobs/{long_job}/cancel", headers=topology.headers, timeout=10)
     assert response.status_code == 200 and response.json()["cancel_requested"]
     wait_until(lambda: job(topology, long_job)["state"] == "cancelled", 2.0, "the cancel")
     assert time.monotonic() - asked < 2.0
@@ -126,7 +126,9 @@ def test_cancel_stops_a_running_job_within_two_seconds(topology: Topology) -> No
 
 def test_events_stream_across_processes(topology: Topology) -> None:
     streamed = submit(topology, assembly="slow", end_time_s=0.5)["id"]
-    with httpx.stream("GET", f"{topology.base_url}/api/jobs/{streamed}/events", timeout=30) as response:
+    with httpx.stream(
+        "GET", f"{topology.base_url}/api/jobs/{streamed}/events", headers=topology.headers, timeout=30
+    ) as response:
         events = [json.loads(line[6:]) for line in response.iter_lines() if line.startswith("data: ")]
     assert [event["seq"] for event in events] == list(range(1, len(events) + 1))
     assert events[-1]["data"]["state"] == "succeeded"
@@ -157,6 +159,6 @@ def test_a_library_assembly_is_resolved_and_recorded(
     again = submit(topology, assembly="thesis-sled-type1", reuse=True)
     assert (again["state"], again["reused_from"]) == ("succeeded", submitted["id"])
     missing = httpx.post(
-        f"{topology.base_url}/api/jobs", json={**RUN, "assembly": "no-such-sled"}, timeout=10
+        f"{topology.base_url}/api/jobs", json={**RUN, "assembly": "no-such-sled"}, headers=topology.headers, timeout=10
     )
     assert missing.status_code == 404 and "no-such-sled" in missing.json()["detail"]

@@ -33,6 +33,11 @@ class Topology:
     port: int = field(default_factory=free_port)
     api: subprocess.Popen[bytes] | None = None
     workers: list[subprocess.Popen[bytes]] = field(default_factory=list)
+    token: str | None = None  # team mode needs one: made by start_api for a member of the default project
+
+    @property
+    def headers(self) -> dict[str, str]:
+        return {"Authorization": f"Bearer {self.token}"} if self.token else {}
 
     @property
     def base_url(self) -> str:
@@ -47,6 +52,7 @@ class Topology:
             TELASTO_DATABASE_URL=self.database_url,
             TELASTO_STORAGE_DIR=str(self.storage_dir), TELASTO_EMBEDDED_WORKER="false",
             TELASTO_FAKE_WALL_PER_STEP="0.01", PYTHONPATH=str(REPO), TELASTO_VIEWER_ENABLED="false",
+            TELASTO_MAX_SUBMISSIONS_PER_MINUTE="100000",
         )  # fmt: skip
         return env
 
@@ -56,13 +62,16 @@ class Topology:
     def start_api(self) -> None:
         command = [sys.executable, "-m", "uvicorn", "tests.jobs.app_factory:create_test_app", "--factory",
                    "--host", "127.0.0.1", "--port", str(self.port), "--log-level", "warning"]  # fmt: skip
+        if self.token is None and not self.database_url.startswith("sqlite"):
+            self.token = team_token(self.database_url)
         log = self._log("api")
         self.api = subprocess.Popen(command, cwd=REPO, env=self.env(), stdout=log, stderr=log)
         os.close(log)
         deadline = time.monotonic() + 120  # imports alone take 10 s on a loaded 2-core box
         while time.monotonic() < deadline:
             try:
-                if httpx.get(f"{self.base_url}/api/jobs", params={"limit": 1}, timeout=1).status_code == 200:
+                probe = httpx.get(f"{self.base_url}/api/jobs", params={"limit": 1}, headers=self.headers, timeout=1)
+                if probe.status_code == 200:
                     return
             except httpx.HTTPError:
                 time.sleep(0.2)
@@ -90,6 +99,24 @@ class Topology:
     def close(self) -> None:
         self.stop_workers()
         self.stop_api()
+
+
+def team_token(database_url: str) -> str:
+    """A user who is a member of the default project, and an API token of theirs (team mode needs a log-in)."""
+    from telasto.auth import service
+    from telasto.auth.access import Principal
+    from telasto.db.session import make_engine, session_factory, upgrade_database
+
+    upgrade_database(database_url)
+    engine = make_engine(database_url)
+    try:
+        with session_factory(engine)() as session:
+            name = f"runner{os.getpid()}x{free_port()}"
+            service.add_user(session, name)
+            service.set_member(session, Principal("system", everywhere=True), "default", name, "member")
+            return service.create_token(session, name, "topology")[1]
+    finally:
+        engine.dispose()
 
 
 def _stop(process: subprocess.Popen[bytes], signum: int) -> None:

@@ -9,31 +9,45 @@ from typing import Any
 from fastapi import FastAPI
 
 from telasto import __version__
+from telasto.api.deps import Authenticated
+from telasto.api.limits import install_limits
 from telasto.api.routers import (
     assemblies,
+    auth,
     health,
     jobs,
     materials,
     pages,
+    projects,
     studies,
     study_examples,
     subsystems,
     templates,
     terra,
 )
+from telasto.api.schemas_errors import install_error_answers
 from telasto.config import Settings, get_settings
 
-ROUTERS = (health, templates, subsystems, assemblies, materials, terra, jobs, study_examples, studies, pages)
+# Team mode: every API router needs a principal (401 without); health and the log-in do not; the pages
+# redirect to /login by themselves and serve their static assets to anyone (the log-in page needs them).
+PUBLIC_ROUTERS = (health.router, auth.public_router, pages.router)
+API_ROUTERS = tuple(
+    module.router
+    for module in (auth, projects, templates, subsystems, assemblies, materials, terra, jobs, study_examples, studies)
+)
 
 
 def _prepare_database(settings: Settings) -> None:
     """Upgrade the schema to head and load the built-in designs (idempotent)."""
+    from telasto.auth.service import ensure_builtin_projects
     from telasto.db.session import make_engine, upgrade_database
     from telasto.library.seed import ensure_seeded
 
     upgrade_database(settings.resolved_database_url)
     engine = make_engine(settings.resolved_database_url)
     try:
+        with engine.begin() as connection:
+            ensure_builtin_projects(connection)
         ensure_seeded(engine)
     finally:
         engine.dispose()
@@ -69,6 +83,10 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="telasto", version=__version__, description="snowmobile track design workbench", lifespan=lifespan
     )
     app.state.settings = settings
-    for module in ROUTERS:
-        app.include_router(module.router)
+    for router in PUBLIC_ROUTERS:
+        app.include_router(router)
+    for router in API_ROUTERS:
+        app.include_router(router, dependencies=[Authenticated])
+    install_limits(app, settings)  # body size (chunked too) and no NUL, for every route
+    install_error_answers(app)  # errors always answer JSON; the OpenAPI document names their shapes
     return app

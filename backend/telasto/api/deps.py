@@ -1,26 +1,42 @@
-"""Shared FastAPI dependencies (``Annotated`` aliases): settings, engine, session, current user, body limit.
+"""Shared FastAPI dependencies (``Annotated`` aliases): settings, engine, principal, scoped session, limits.
 
 The engine is built once per app from its settings (``app.state.settings``, else
 ``telasto.config.get_settings()``) and kept on ``app.state``; tests override ``get_engine`` with
 ``app.dependency_overrides``.
+
+Identity: in embedded mode (``Settings.auth_required`` false, bound to loopback) the principal is the local
+user, named by the ``X-Telasto-User`` header as a label (default ``local``). In team mode it comes from an API
+token (``Authorization: Bearer``) or the browser's session cookie, looked up on every request (no cache, so
+a revoked token fails at once). A request that arrives on a non-loopback address of an embedded server is
+treated as team mode too, so a mistaken ``--host 0.0.0.0`` never opens the workbench to the network.
 """
 
 from __future__ import annotations
 
+import ipaddress
+import math
+import threading
+import time
+from collections import deque
 from collections.abc import Iterator
-from typing import Annotated
+from typing import Annotated, Any
 
-from fastapi import Depends, Header, HTTPException, Request
+from fastapi import Depends, Header, HTTPException, Query, Request
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session
+from starlette.requests import HTTPConnection
 
+from telasto.auth import service as auth_service
+from telasto.auth.access import LOCAL_USER, Principal, bind_scope, local_principal
 from telasto.config import Settings, get_settings
 from telasto.db.session import make_engine, session_factory
 
 USER_HEADER = "X-Telasto-User"
+SESSION_COOKIE = "telasto_session"
+BEARER = "bearer "
 
 
-def get_app_settings(request: Request) -> Settings:
+def get_app_settings(request: HTTPConnection) -> Settings:
     settings = getattr(request.app.state, "settings", None)
     return settings if isinstance(settings, Settings) else get_settings()
 
@@ -29,31 +45,138 @@ SettingsDep = Annotated[Settings, Depends(get_app_settings)]
 
 
 def get_engine(request: Request, settings: SettingsDep) -> Engine:
-    engine = getattr(request.app.state, "engine", None)
+    return engine_of(request.app, settings)
+
+
+def engine_of(app: Any, settings: Settings) -> Engine:
+    """The app's engine (made on first use); websocket handlers call this directly."""
+    override = app.dependency_overrides.get(get_engine) if hasattr(app, "dependency_overrides") else None
+    if override is not None:  # tests hand their engine in through the dependency
+        try:
+            overridden = override()
+        except TypeError:  # an override that wants arguments: not a plain engine hand-in
+            overridden = None
+        if isinstance(overridden, Engine):
+            return overridden
+    engine = getattr(app.state, "engine", None)
     if not isinstance(engine, Engine):
         engine = make_engine(settings.resolved_database_url)
-        request.app.state.engine = engine
+        app.state.engine = engine
     return engine
 
 
 EngineDep = Annotated[Engine, Depends(get_engine)]
 
 
-def get_session(engine: EngineDep) -> Iterator[Session]:
-    """A session per request; services commit, anything left open is rolled back here."""
+def auth_required(request: HTTPConnection, settings: Settings) -> bool:
+    """Team mode, or a request that reached this server on a non-loopback address."""
+    if settings.auth_required:
+        return True
+    server = request.scope.get("server") or ("", 0)
+    try:
+        return not ipaddress.ip_address(str(server[0])).is_loopback
+    except ValueError:  # not an IP address (the test client's "testserver"): a local, in-process call
+        return False
+
+
+def request_token(request: HTTPConnection) -> str | None:
+    """The API token of the request: ``Authorization: Bearer <token>``, else the session cookie."""
+    header = request.headers.get("authorization", "")
+    if header[: len(BEARER)].lower() == BEARER:
+        return header[len(BEARER) :].strip() or None
+    return request.cookies.get(SESSION_COOKIE) or None
+
+
+def resolve_principal(
+    connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
+) -> Principal | None:
+    """The principal of an HTTP request or websocket, or None (team mode without a live token)."""
+    if not auth_required(connection, settings):
+        return local_principal((user_label or "").strip()[:200] or LOCAL_USER)
+    token = request_token(connection)
+    if not token:
+        return None
     with session_factory(engine)() as session:
+        return auth_service.principal_for_token(session, token)
+
+
+def get_principal(
+    request: Request,
+    settings: SettingsDep,
+    engine: EngineDep,
+    x_telasto_user: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
+) -> Principal:
+    """Who is asking; 401 in team mode without a live token."""
+    principal = resolve_principal(request, settings, engine, x_telasto_user)
+    if principal is None:
+        detail = "authentication: a valid API token is required (Authorization: Bearer <token>, or log in)"
+        raise HTTPException(401, detail=detail, headers={"WWW-Authenticate": "Bearer"})
+    request.state.principal = principal
+    return principal
+
+
+PrincipalDep = Annotated[Principal, Depends(get_principal)]
+Authenticated = Depends(get_principal)
+ProjectQuery = Annotated[
+    str | None, Query(max_length=120, description="the project of names and new items (default: 'default')")
+]
+
+
+def get_session(engine: EngineDep, principal: PrincipalDep, project: ProjectQuery = None) -> Iterator[Session]:
+    """A session per request, bound to the request's scope (principal + project); services commit and filter
+    by that scope, anything left open is rolled back here."""
+    with session_factory(engine)() as session:
+        bind_scope(session, auth_service.scope_for(session, principal, project))
+        session.rollback()  # the scope look-up must not hold a transaction open for the whole request
         yield session
 
 
 SessionDep = Annotated[Session, Depends(get_session)]
 
 
-def get_current_user(x_telasto_user: Annotated[str | None, Header(max_length=200)] = None) -> str:
-    """The user named by the ``X-Telasto-User`` header (no authentication yet), else ``anonymous``."""
-    return (x_telasto_user or "").strip() or "anonymous"
+def get_current_user(principal: PrincipalDep) -> str:
+    """The name recorded as author of revisions and submitter of jobs."""
+    return principal.name
 
 
 CurrentUser = Annotated[str, Depends(get_current_user)]
+
+
+class SubmissionLimiter:
+    """At most ``per_minute`` submissions per user in any 60 s (per API process: a sliding window)."""
+
+    def __init__(self, per_minute: int) -> None:
+        self.per_minute = per_minute
+        self._times: dict[str, deque[float]] = {}
+        self._lock = threading.Lock()
+
+    def retry_after(self, user: str, now: float | None = None) -> float:
+        """0 and counts the submission when allowed, else the seconds until the next one may go."""
+        now = time.monotonic() if now is None else now
+        with self._lock:
+            times = self._times.setdefault(user, deque())
+            while times and now - times[0] >= 60.0:
+                times.popleft()
+            if len(times) >= self.per_minute:
+                return 60.0 - (now - times[0])
+            times.append(now)
+            return 0.0
+
+
+def check_submission_rate(request: Request, settings: SettingsDep, principal: PrincipalDep) -> None:
+    """429 with ``Retry-After`` when the user submitted ``max_submissions_per_minute`` in the last minute."""
+    limiter = getattr(request.app.state, "submission_limiter", None)
+    if not isinstance(limiter, SubmissionLimiter) or limiter.per_minute != settings.max_submissions_per_minute:
+        limiter = SubmissionLimiter(settings.max_submissions_per_minute)
+        request.app.state.submission_limiter = limiter
+    wait_s = limiter.retry_after(principal.name)
+    if wait_s > 0:
+        seconds = max(1, math.ceil(wait_s))
+        detail = f"submissions: more than {limiter.per_minute} per minute; retry in {seconds} s"
+        raise HTTPException(429, detail=detail, headers={"Retry-After": str(seconds)})
+
+
+SubmissionRate = Depends(check_submission_rate)
 
 
 def check_body_size(request: Request, settings: SettingsDep) -> None:

@@ -1,7 +1,34 @@
-"""Request and response shapes of ``/api/jobs`` (defined with the queue in ``telasto_jobs.schemas``)."""
+"""Request and response shapes of ``/api/jobs`` (defined with the queue in ``telasto_jobs.schemas``).
+
+The API's ``JobCreate`` narrows the queue's: Python's JSON reader accepts ``NaN`` and ``Infinity``, which the
+queue's model lets through in a speed schedule's times and in ``solver`` values (the simulation settings accept
+an infinite ``max_path_deviation_m``); the job row's settings hash then fails to write them (a 500). Here
+every number of a run request must be finite, and a pinned revision must fit the database's INTEGER.
+"""
 
 from __future__ import annotations
 
-from telasto_jobs.schemas import JobCreate, JobEventPublic, JobList, JobPublic, JobState
+from typing import Any
+
+from pydantic import Field, FiniteFloat, field_validator
+from telasto_jobs.schemas import JobCreate as QueueJobCreate
+from telasto_jobs.schemas import JobEventPublic, JobList, JobPublic, JobState
+
+from telasto.library.specs.common import RevisionNumber, require_finite_values
 
 __all__ = ["JobCreate", "JobEventPublic", "JobList", "JobPublic", "JobState"]
+
+
+class JobCreate(QueueJobCreate):
+    """A run request as the API accepts it: the queue's fields, every number finite."""
+
+    revision: RevisionNumber | None = Field(default=None, description="latest revision when null")
+    speed_schedule: list[tuple[FiniteFloat, FiniteFloat]] | None = Field(
+        default=None, min_length=1, max_length=1000, description="[[t_s, v_kmh], ...], t increasing"
+    )
+    window_s: tuple[FiniteFloat, FiniteFloat] | None = Field(default=None, description="evaluation window [a, b] s")
+
+    @field_validator("solver")
+    @classmethod
+    def _finite_solver_values(cls, solver: dict[str, Any] | None) -> dict[str, Any] | None:
+        return require_finite_values(solver, "solver")

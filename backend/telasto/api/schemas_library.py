@@ -6,10 +6,11 @@ the error paths name the spec's own fields.
 
 from __future__ import annotations
 
-from datetime import datetime
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
+
+from telasto.api.schemas_common import DbInt, UtcDatetime
 
 KindName = Literal["templates", "subsystems", "assemblies", "materials"]
 
@@ -25,7 +26,7 @@ class SpecUpdate(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    base_revision: int = Field(ge=1, description="latest revision when the edit began; stale -> 409")
+    base_revision: DbInt = Field(description="latest revision when the edit began; stale -> 409")
     spec: dict[str, Any]
 
 
@@ -35,7 +36,7 @@ class RevisionSummary(BaseModel):
     template: str
     revision: int = Field(ge=1)
     content_hash: str
-    created_at: datetime
+    created_at: UtcDatetime
     created_by: str
 
 

@@ -7,11 +7,11 @@ YAML text (``telasto.studies.spec_text``).
 
 from __future__ import annotations
 
-from datetime import datetime
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
+from telasto.api.schemas_common import DbInt, UtcDatetime
 from telasto.studies.spec import StudySpec, VariantsExtension
 
 __all__ = [
@@ -57,8 +57,8 @@ class StudySummary(BaseModel):
     speeds_kmh: list[float]
     n_variants: int
     created_by: str
-    created_at: datetime
-    cancelled_at: datetime | None
+    created_at: UtcDatetime
+    cancelled_at: UtcDatetime | None
     progress: StudyProgress
     url: str = Field(description="page route of the study (the front end renders it)")
 
@@ -88,7 +88,7 @@ class MeasurementPublic(BaseModel):
     t_start_s: float
     t_end_s: float
     created_by: str
-    created_at: datetime
+    created_at: UtcDatetime
     series: dict[str, list[float]] | None = None
 
 
@@ -102,9 +102,9 @@ class ValidationRequest(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    measurement_id: int = Field(ge=1)
-    job_ids: list[int] = Field(default_factory=list, max_length=2000)
-    study_id: int | None = Field(default=None, ge=1)
+    measurement_id: DbInt
+    job_ids: list[DbInt] = Field(default_factory=list, max_length=2000)
+    study_id: DbInt | None = None
     windows_s: list[tuple[float, float]] = Field(
         default_factory=list,
         max_length=50,

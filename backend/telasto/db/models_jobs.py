@@ -72,6 +72,10 @@ class Job(Base):
     sim_time_s: Mapped[float] = mapped_column(Float, default=0.0)
     eta_s: Mapped[float | None] = mapped_column(Float, nullable=True)
     submitted_by: Mapped[str] = mapped_column(String(200), index=True)
+    # No foreign key: the queue's tables stand alone (workers need no library or auth tables).
+    project_id: Mapped[int] = mapped_column(Integer, index=True, default=2, doc="telasto.db.models_auth")
+    cancelled_by: Mapped[str | None] = mapped_column(String(200), nullable=True)
+    cancelled_at: Mapped[datetime | None] = mapped_column(UtcDateTime(), nullable=True)
     created_at: Mapped[datetime] = mapped_column(UtcDateTime())
     enqueued_at: Mapped[datetime] = mapped_column(UtcDateTime())
     started_at: Mapped[datetime | None] = mapped_column(UtcDateTime(), nullable=True)

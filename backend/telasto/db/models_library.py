@@ -1,7 +1,8 @@
 """Tables of the design library: named items, their immutable revisions, and what each revision references.
 
 An item (kind + name) has revisions 1..n; a revision is never changed, an edit adds one. ``content_hash`` is
-the sha256 of the canonical JSON of the spec (``telasto.library.canonical``). ``design_references`` lists, per
+the sha256 of the canonical JSON of the spec (``telasto.library.canonical``). An item belongs to a project
+(``telasto.db.models_auth``); its name is unique within that project. ``design_references`` lists, per
 revision, the specs it names (kind + name), so that a delete can refuse while anything refers to the item.
 """
 
@@ -14,6 +15,7 @@ from sqlalchemy import JSON, DateTime, ForeignKey, Integer, String, UniqueConstr
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
 from telasto.db.base import Base
+from telasto.db.models_auth import DEFAULT_PROJECT_ID
 
 KIND_LENGTH = 16
 NAME_LENGTH = 120
@@ -21,9 +23,12 @@ NAME_LENGTH = 120
 
 class DesignItem(Base):
     __tablename__ = "design_items"
-    __table_args__ = (UniqueConstraint("kind", "name"),)
+    __table_args__ = (UniqueConstraint("project_id", "kind", "name"),)
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
+    project_id: Mapped[int] = mapped_column(
+        ForeignKey("projects.id"), index=True, default=DEFAULT_PROJECT_ID, doc="names are unique per project"
+    )
     kind: Mapped[str] = mapped_column(String(KIND_LENGTH), doc="templates|subsystems|assemblies|materials")
     name: Mapped[str] = mapped_column(String(NAME_LENGTH), index=True)
     template: Mapped[str] = mapped_column(String(40), doc="template kind of the latest revision")

@@ -22,6 +22,7 @@ class Study(Base):
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
     name: Mapped[str] = mapped_column(String(120), index=True)
+    project_id: Mapped[int] = mapped_column(ForeignKey("projects.id"), index=True, default=2)
     description: Mapped[str] = mapped_column(Text, default="")
     base_assembly: Mapped[str] = mapped_column(String(200))
     base_revision: Mapped[int] = mapped_column(Integer)

@@ -13,6 +13,7 @@ import yaml
 
 from telasto.library.errors import InvalidSpecError
 from telasto.library.seed_files import SAFE_LOADER
+from telasto.library.specs.text_checks import bad_text
 
 SAFE_DUMPER: Any = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
 BUNDLE_VERSION = 1
@@ -22,13 +23,18 @@ KIND_ORDER = ("materials", "templates", "subsystems", "assemblies")
 
 def parse_text(text: str | bytes) -> list[dict[str, Any]]:
     """The spec dicts in a JSON or YAML document (one spec, a list, or a bundle); 422 on malformed text."""
+    # JSON first: YAML reads most JSON too, but not all of it the same (a raw U+0085 in a string is a YAML
+    # line break), so a JSON export must be read as JSON to round-trip.
     try:
-        data = yaml.load(text, Loader=SAFE_LOADER)  # YAML 1.1 is a superset of the JSON the exporter writes
-    except yaml.YAMLError as exc:
+        data = json.loads(text)
+    except (ValueError, RecursionError):  # RecursionError: nested deeper than the interpreter's stack
         try:
-            data = json.loads(text)
-        except ValueError:
+            data = yaml.load(text, Loader=SAFE_LOADER)
+        except yaml.YAMLError as exc:
             raise InvalidSpecError(f"not valid JSON or YAML: {_first_line(exc)}", "body") from exc
+    unstorable = bad_text(data)
+    if unstorable is not None:
+        raise InvalidSpecError(unstorable[1], unstorable[0])
     if isinstance(data, dict) and "telasto_bundle" in data:
         data = data.get("specs")
     if isinstance(data, dict):

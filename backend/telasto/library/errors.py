@@ -59,8 +59,9 @@ def _dotted(loc: tuple[Any, ...], prefix: str) -> str:
 def _strip_union_tags(loc: tuple[Any, ...]) -> tuple[Any, ...]:
     """pydantic prefixes the tags of the discriminated unions ('template', 'rear_suspension'); drop them."""
     if len(loc) > 1 and loc[0] in SPEC_TYPES:
-        loc = loc[1:]
-        if len(loc) > 1 and loc[0] in TEMPLATE_KINDS:
+        spec_type, loc = loc[0], loc[1:]
+        # Only a template has a second tag; an assembly's own field 'test_rig' is not one (it shares the name).
+        if spec_type == "template" and len(loc) > 1 and loc[0] in TEMPLATE_KINDS:
             loc = loc[1:]
     return loc
 

@@ -5,14 +5,14 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Any
 
-from sqlalchemy import select
+from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
-from telasto.db.models_library import DesignItem, DesignRevision
+from telasto.db.models_library import DesignRevision
 from telasto.library import service
 from telasto.library.bundle import KIND_ORDER, Format, dump_bundle, parse_text
 from telasto.library.canonical import content_hash
-from telasto.library.errors import InvalidSpecError, LibraryError
+from telasto.library.errors import ConflictError, InvalidSpecError, LibraryError, NotFoundError
 from telasto.library.specs import KIND_OF_TYPE, AssemblySpec, Spec, SubsystemSpec
 
 
@@ -53,21 +53,35 @@ def export_text(session: Session, kind: str, name: str, fmt: Format, revision: i
     return dump_bundle([row.spec for row in collect(session, kind, name, revision)], fmt)
 
 
+def _visible_latest(session: Session, kind: str, name: str) -> DesignRevision | None:
+    """The latest revision of ``name`` as the CRUD routes see it (the session's project, then the built-in
+    one), or None. Other projects' items stay invisible: an import never revises, nor reports, them."""
+    try:
+        return service.get_revision(session, kind, name)
+    except NotFoundError as exc:
+        if exc.path == "project":  # the request named a project it cannot read
+            raise
+        return None
+
+
 def _import_one(session: Session, spec: Spec, user: str) -> ImportOutcome:
+    """Create ``spec`` in the session's project, or revise the visible item of that name (no commit)."""
     kind = KIND_OF_TYPE[spec.type]
-    item = session.scalar(select(DesignItem).where(DesignItem.kind == kind, DesignItem.name == spec.name))
+    latest = _visible_latest(session, kind, spec.name)
     digest = content_hash(spec)
-    if item is None:
+    if latest is None:
         row = service.store_new(session, spec, user)
         status = "created"
     else:
-        latest = service.get_revision(session, kind, spec.name)
         if latest.content_hash == digest:
             return ImportOutcome(kind, spec.name, latest.revision, digest, "unchanged")
         service.check_references(session, spec)
-        row = service.add_revision(session, item, spec, user)
+        row = service.add_revision(session, latest.item, spec, user)
         status = "revised"
-    session.flush()
+    try:
+        session.flush()
+    except IntegrityError as exc:  # a concurrent writer took the name or the revision number
+        raise ConflictError("changed by someone else at the same moment; retry the import", "name") from exc
     return ImportOutcome(kind, spec.name, row.revision, digest, status)
 
 
@@ -100,7 +114,6 @@ def _prefixed(exc: LibraryError, index: int, count: int) -> LibraryError:
         return exc
     prefix = f"specs[{index}]"
     problems: list[dict[str, Any]] = [
-        {**problem, "path": f"{prefix}.{problem['path']}" if problem["path"] else prefix}
-        for problem in exc.problems
+        {**problem, "path": f"{prefix}.{problem['path']}" if problem["path"] else prefix} for problem in exc.problems
     ]
     return type(exc)(exc.message, f"{prefix}.{exc.path}" if exc.path else prefix, problems)

@@ -14,6 +14,7 @@ from fastapi import APIRouter, Body, HTTPException, Query, Request, Response
 from pydantic import ValidationError
 
 from telasto.api.deps import BodyLimit, CurrentUser, SessionDep, SettingsDep
+from telasto.api.schemas_common import MAX_DB_INT, OffsetQuery, RevisionPath, RevisionQuery
 from telasto.api.schemas_library import (
     Change,
     DiffPublic,
@@ -73,7 +74,7 @@ def _add_collection_routes(router: APIRouter, kind: str) -> None:
     def list_items(
         session: SessionDep,
         limit: Annotated[int, Query(ge=1, le=500)] = 50,
-        offset: Annotated[int, Query(ge=0)] = 0,
+        offset: OffsetQuery = 0,
         q: Annotated[str | None, Query(max_length=120, description="part of the name")] = None,
         template: Annotated[str | None, Query(max_length=40, description="template kind")] = None,
     ) -> SpecPage:
@@ -111,7 +112,7 @@ def _add_item_routes(router: APIRouter, kind: str) -> None:
         session: SessionDep,
         name: str,
         format: Annotated[Literal["yaml", "json"], Query()] = "yaml",
-        revision: Annotated[int | None, Query(ge=1)] = None,
+        revision: RevisionQuery = None,
     ) -> Response:
         with library_errors():
             text = exchange.export_text(session, kind, name, format, revision)
@@ -127,7 +128,7 @@ def _add_revision_routes(router: APIRouter, kind: str) -> None:
         return RevisionList(items=[RevisionSummary(**summary(row)) for row in rows], total=len(rows))
 
     @router.get("/{name}/revisions/{revision}", response_model=SpecPublic)
-    def read_revision(session: SessionDep, name: str, revision: int) -> SpecPublic:
+    def read_revision(session: SessionDep, name: str, revision: RevisionPath) -> SpecPublic:
         with library_errors():
             return public(service.get_revision(session, kind, name, revision))
 
@@ -135,8 +136,8 @@ def _add_revision_routes(router: APIRouter, kind: str) -> None:
     def diff_revisions(
         session: SessionDep,
         name: str,
-        from_revision: Annotated[int, Query(alias="from", ge=1)],
-        to_revision: Annotated[int, Query(alias="to", ge=1)],
+        from_revision: Annotated[int, Query(alias="from", ge=1, le=MAX_DB_INT)],
+        to_revision: Annotated[int, Query(alias="to", ge=1, le=MAX_DB_INT)],
     ) -> DiffPublic:
         with library_errors():
             changes = service.diff(session, kind, name, from_revision, to_revision)

@@ -2,19 +2,25 @@
 
 Routes never commit; these functions do (one transaction per call, nothing half-written on error).
 Revisions are immutable; an update names the revision it was based on and gets ``ConflictError`` when stale.
+Every query is scoped by the session's ``telasto.auth.access.Scope``: a name is looked up in the request's
+project, then in the built-in project; an item of a project the principal cannot read does not exist (404),
+one it can read but not change is refused (403).
 """
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from datetime import UTC, datetime
-from typing import Any, cast
+from typing import Any, Literal, cast, overload
 
 from pydantic import ValidationError
 from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
+from telasto.auth.access import READ, SYSTEM_SCOPE, WRITE, scope_of
+from telasto.db.models_auth import BUILTIN_PROJECT_ID
 from telasto.db.models_library import DesignItem, DesignReference, DesignRevision
 from telasto.library.canonical import content_hash, spec_to_dict
 from telasto.library.diff import diff_specs
@@ -29,8 +35,14 @@ from telasto.library.resolve import (
 from telasto.library.specs import KIND_OF_TYPE, AssemblySpec, Spec, SubsystemSpec, TemplateBase, parse_spec
 from telasto.library.to_rig import rig_from_resolved
 from telasto.sim.rig import Type1Rig
+from telasto.sim.vehicle_rig import VehicleRig
 
 KINDS = tuple(KIND_OF_TYPE.values())
+SEED_USER = "seed"  # telasto.library.seed.SEED_USER (that module imports this one)
+
+
+class ForbiddenError(LibraryError):
+    status_code = 403
 
 
 @dataclass(frozen=True)
@@ -85,13 +97,12 @@ def check_references(session: Session, spec: Spec) -> None:
     """Every referenced spec exists and resolves (subsystem values in bounds, assembly mounts resolved)."""
     source = DatabaseSource(session)
     for kind, name in references_of(spec):
-        if (
-            session.scalar(select(DesignItem.id).where(DesignItem.kind == kind, DesignItem.name == name))
-            is None
-        ):
+        try:
+            _item(session, kind, name)
+        except NotFoundError:
             raise InvalidSpecError(
                 f"references {kind[:-1]} '{name}', which does not exist", _ref_path(spec, name)
-            )
+            ) from None
     try:
         if isinstance(spec, SubsystemSpec):
             resolve_subsystem(source, spec, role="")
@@ -133,17 +144,60 @@ def _now() -> datetime:
     return datetime.now(UTC)
 
 
+def visible_projects(session: Session) -> list[int]:
+    """Where names resolve, in order: the request's project, then the built-in project (alone when the
+    request named no project and the principal is no member of the default one)."""
+    scope = scope_of(session)
+    if scope.project_id is None and not scope.explicit:
+        return [BUILTIN_PROJECT_ID]
+    if scope.project_id is None:
+        raise NotFoundError(f"no project named '{scope.project_name}'", "project")
+    return list(dict.fromkeys([scope.project_id, BUILTIN_PROJECT_ID]))
+
+
 def _item(session: Session, kind: str, name: str, for_update: bool = False) -> DesignItem:
     check_kind(kind)
-    query = select(DesignItem).where(DesignItem.kind == kind, DesignItem.name == name)
+    projects = visible_projects(session)
+    query = (
+        select(DesignItem)
+        .where(DesignItem.kind == kind, DesignItem.name == name, DesignItem.project_id.in_(projects))
+        .order_by((DesignItem.project_id == BUILTIN_PROJECT_ID).asc())  # the request's own project first
+        .limit(1)
+    )
     item = session.scalar(query.with_for_update() if for_update else query)
     if item is None:
         raise NotFoundError(f"no {kind[:-1] if kind != 'assemblies' else 'assembly'} named '{name}'", "name")
     return item
 
 
+def check_writable(session: Session, item: DesignItem) -> None:
+    """404 for an item outside the visible projects, 403 for a readable one the principal cannot change."""
+    scope = scope_of(session)
+    if scope.principal.everywhere:
+        return
+    if item.project_id not in visible_projects(session) or not scope.can(READ, item.project_id):
+        raise NotFoundError(f"no item named '{item.name}'", "name")
+    if not scope.can(WRITE, item.project_id):
+        raise ForbiddenError(
+            f"'{item.name}' is read-only for {scope.user} (project {item.project_id})", "name"
+        )
+
+
+def write_project(session: Session, user: str) -> int:
+    """The project new items go to: the request's; without a scope the seed loader's is the built-in one."""
+    scope = scope_of(session)
+    if scope is SYSTEM_SCOPE and user == SEED_USER:
+        return BUILTIN_PROJECT_ID  # ensure_seeded runs on an unscoped session
+    if scope.project_id is None:
+        raise NotFoundError(f"no project named '{scope.project_name}'", "project")
+    if not scope.can(WRITE, scope.project_id):
+        raise ForbiddenError(f"{scope.user} cannot create items in project '{scope.project_name}'", "project")
+    return scope.project_id
+
+
 def add_revision(session: Session, item: DesignItem, spec: Spec, user: str) -> DesignRevision:
-    """Append ``spec`` as the next revision of ``item`` (no commit)."""
+    """Append ``spec`` as the next revision of ``item`` (no commit); the principal must be able to write it."""
+    check_writable(session, item)
     now = _now()
     item.latest_revision = (item.latest_revision or 0) + 1
     item.template = str(getattr(spec, "template"))  # noqa: B009 - every spec has a template field
@@ -164,13 +218,20 @@ def add_revision(session: Session, item: DesignItem, spec: Spec, user: str) -> D
 def store_new(session: Session, spec: Spec, user: str) -> DesignRevision:
     """Add a new item with ``spec`` as revision 1 (no commit)."""
     kind = KIND_OF_TYPE[spec.type]
-    if session.scalar(select(DesignItem.id).where(DesignItem.kind == kind, DesignItem.name == spec.name)):
+    project_id = write_project(session, user)
+    taken = select(DesignItem.id).where(
+        DesignItem.kind == kind,
+        DesignItem.name == spec.name,
+        DesignItem.project_id.in_({project_id, BUILTIN_PROJECT_ID}),
+    )
+    if session.scalar(taken.limit(1)):
         raise ConflictError(f"a {spec.type} named '{spec.name}' exists already; update it instead", "name")
     check_references(session, spec)
     now = _now()
     item = DesignItem(
-        kind=kind, name=spec.name, template="", latest_revision=0, created_at=now, updated_at=now
-    )
+        project_id=project_id, kind=kind, name=spec.name, template="", latest_revision=0, created_at=now,
+        updated_at=now,
+    )  # fmt: skip
     session.add(item)
     return add_revision(session, item, spec, user)
 
@@ -213,6 +274,7 @@ def update(
     """A new revision of ``name`` based on ``base_revision``; unchanged content returns the latest as is."""
     try:
         item = _item(session, kind, name, for_update=True)
+        check_writable(session, item)
         spec = validate_spec(data, kind)
         if spec.name != name:
             raise InvalidSpecError(
@@ -258,7 +320,7 @@ def list_latest(
 ) -> Page:
     """Latest revisions of ``kind`` by name; ``q`` matches part of the name, ``template`` the kind."""
     check_kind(kind)
-    where = [DesignItem.kind == kind]
+    where = [DesignItem.kind == kind, DesignItem.project_id.in_(visible_projects(session))]
     if q:
         where.append(func.lower(DesignItem.name).contains(q.lower(), autoescape=True))
     if template:
@@ -288,27 +350,56 @@ def diff(
 
 
 def delete(session: Session, kind: str, name: str) -> None:
-    """Delete ``name`` with all its revisions; 409 while another spec refers to it."""
+    """Delete ``name`` with all its revisions; 409 while another spec (of any project) refers to it."""
     item = _item(session, kind, name)
-    users = session.execute(
-        select(DesignItem.kind, DesignItem.name)
+    check_writable(session, item)
+    query = (
+        select(DesignItem.kind, DesignItem.name, DesignItem.project_id)
         .join(DesignRevision, DesignRevision.item_id == DesignItem.id)
         .join(DesignReference, DesignReference.revision_id == DesignRevision.id)
         .where(DesignReference.kind == kind, DesignReference.name == name, DesignItem.id != item.id)
         .distinct()
-    ).all()
+    )
+    if item.project_id != BUILTIN_PROJECT_ID:  # names resolve within a project, then in the built-in one
+        query = query.where(DesignItem.project_id == item.project_id)
+    users = session.execute(query).all()
     if users:
-        names = ", ".join(f"{k[:-1] if k != 'assemblies' else 'assembly'} '{n}'" for k, n in users)
-        raise ConflictError(f"'{name}' is referenced by {names}", "name")
+        raise ConflictError(f"'{name}' is referenced by {_referrers(session, users)}", "name")
     session.delete(item)
     _commit(session)
 
 
-def load_rig(session: Session, assembly_name: str, revision: int | None = None) -> Type1Rig:
-    """The resolved type-1 rig of an assembly revision (latest by default)."""
+def _referrers(session: Session, users: Sequence[Any]) -> str:
+    """The referring items the principal may see by name; the others only counted (their names do not leak)."""
+    scope = scope_of(session)
+    shown = [
+        f"{k[:-1] if k != 'assemblies' else 'assembly'} '{n}'" for k, n, p in users if scope.can(READ, p)
+    ]
+    hidden = len(users) - len(shown)
+    return ", ".join(shown + ([f"{hidden} item(s) of other projects"] if hidden else []))
+
+
+@overload
+def load_rig(
+    session: Session, assembly_name: str, revision: int | None = None, *, vehicle: Literal[False] = False
+) -> Type1Rig: ...
+@overload
+def load_rig(
+    session: Session, assembly_name: str, revision: int | None = None, *, vehicle: bool
+) -> Type1Rig | VehicleRig: ...
+def load_rig(
+    session: Session, assembly_name: str, revision: int | None = None, *, vehicle: bool = False
+) -> Type1Rig | VehicleRig:
+    """The resolved rig of an assembly revision (latest by default): a Type1Rig; with ``vehicle`` a type-2/-3
+    assembly gives its ``VehicleRig`` (docs/vehicle.md) instead of the ``test_rig`` error."""
     get_revision(session, "assemblies", assembly_name, revision)  # 404 before resolution errors
     try:
-        return rig_from_resolved(resolve_assembly(DatabaseSource(session), assembly_name, revision))
+        resolved = resolve_assembly(DatabaseSource(session), assembly_name, revision)
+        if vehicle and resolved.rig in ("type2", "type3"):
+            from telasto.library.to_vehicle import vehicle_from_resolved
+
+            return vehicle_from_resolved(resolved)
+        return rig_from_resolved(resolved)
     except ResolutionError as exc:
         raise InvalidSpecError(exc.reason, exc.path) from exc
 

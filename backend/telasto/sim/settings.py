@@ -12,7 +12,7 @@ MAX_SPEED_KMH = 150.0
 class SimSettings(BaseModel):
     """What to simulate and how. Times in s, speeds in km/h (track speed the controller aims for)."""
 
-    model_config = ConfigDict(frozen=True, extra="forbid")
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)  # every number finite
 
     speed_kmh: float | None = Field(default=None, ge=0, le=MAX_SPEED_KMH)
     speed_schedule: tuple[tuple[float, float], ...] | None = Field(
@@ -24,7 +24,7 @@ class SimSettings(BaseModel):
     step_s: float | None = Field(default=None, ge=1e-6, le=1e-3, description="None: chosen from the rig")
     sample_rate_hz: float = Field(default=200.0, ge=1, le=10_000)
     pose_rate_hz: float = Field(default=30.0, ge=1, le=240)
-    progress_interval_s: float = Field(default=0.1, gt=0)
+    progress_interval_s: float = Field(default=0.1, gt=0, le=600)
     controller_every_steps: int = Field(
         default=4, ge=1, le=100, description="controller update period in steps (4: ~2.3 kHz, 230x its cut-off)"
     )

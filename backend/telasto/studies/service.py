@@ -3,7 +3,9 @@ cancel, and the study's view (progress as a whole + comparison).
 
 Everything a user can get wrong is checked before the first job is queued: the spec, the base assembly, every
 variant's changes against its template's declared parameters, the size limit, the job settings, and whether
-each variant can be resolved into a rig at all.
+each variant can be resolved into a rig at all. Access follows the session's ``telasto.auth.access.Scope``: a
+study of a project the principal cannot read does not exist (404); creating, extending and cancelling need
+the project's ``run`` action, and everything a study writes (revisions, jobs) goes to the study's project.
 """
 
 from __future__ import annotations
@@ -17,41 +19,38 @@ import telasto_jobs.interface as interface
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
 from telasto_jobs.errors import JobError
+from telasto_jobs.interface import check_end_time, runnable_project
 from telasto_jobs.queue import JobQueue
 from telasto_jobs.schemas import JobCreate
 
+from telasto.auth.access import RUN, bind_scope, scope_of
 from telasto.db.models_studies import Study, StudyRun, StudyVariant
 from telasto.studies import bridge
-from telasto.studies.compare import Comparison, RunRecord, compare
+from telasto.studies.errors import (
+    StudyConfirmError,
+    StudyConflictError,
+    StudyError,
+    StudyForbiddenError,
+    StudyInputError,
+    StudyLimits,
+    StudyNotFoundError,
+)
+from telasto.studies.queries import (  # the read side, re-exported: callers keep one entry point
+    FINAL_STATES,
+    comparison,
+    get_study,
+    list_studies,
+    progress,
+    run_records,
+)
 from telasto.studies.spec import RunSettings, StudySpec, VariantsExtension
 from telasto.studies.variants import Variant, VariantError, check_size, drop_no_ops, expand, validate
 
-FINAL_STATES = frozenset({"succeeded", "failed", "diverged", "cancelled"})
-
-
-class StudyError(Exception):
-    status_code = 400
-
-
-class StudyNotFoundError(StudyError):
-    status_code = 404
-
-
-class StudyInputError(StudyError):
-    status_code = 422
-
-
-class StudyConflictError(StudyError):
-    status_code = 409
-
-
-class StudyConfirmError(StudyInputError):
-    """More jobs than ``max_jobs`` and not confirmed: the client may ask the user and resend with confirm."""
-
-    def __init__(self, message: str, n_jobs: int, max_jobs: int) -> None:
-        super().__init__(message)
-        self.n_jobs = n_jobs
-        self.max_jobs = max_jobs
+__all__ = [
+    "StudyConfirmError", "StudyConflictError", "StudyError", "StudyForbiddenError", "StudyInputError", "StudyLimits",
+    "StudyNotFoundError", "cancel_study", "check_study", "comparison", "create_study", "extend_study", "get_study",
+    "list_studies", "progress", "run_records", "FINAL_STATES",
+]  # fmt: skip
 
 
 @dataclass(frozen=True)
@@ -108,11 +107,19 @@ def _materialise(store: bridge.SpecStore, base: bridge.BaseDesign, variants: Seq
 
 
 def _check_runnable(
-    session: Session, planned: Sequence[_Planned], speeds: Sequence[float], settings: RunSettings
+    session: Session,
+    planned: Sequence[_Planned],
+    speeds: Sequence[float],
+    settings: RunSettings,
+    limits: StudyLimits,
 ) -> None:
     """Refuse before queuing when a variant cannot be resolved into a rig or the job settings are invalid."""
     from telasto_jobs.resolve import library_resolver
 
+    try:
+        check_end_time(settings.end_time_s, limits.max_end_time_s)
+    except JobError as exc:
+        raise StudyInputError(f"settings.{exc}") from exc
     for speed in speeds:
         try:
             interface.validate_sim_settings(job_request("x", 1, speed, settings).sim_settings())
@@ -187,19 +194,23 @@ def create_study(
     user: str,
     queue: JobQueue | None = None,
     store: bridge.SpecStore | None = None,
+    limits: StudyLimits | None = None,
 ) -> Study:
     """Validate everything, create the variant revisions and queue one job per variant x speed. Commits."""
+    limits = limits or StudyLimits.of()
+    project_id = _runnable_project(session)
     store = store or library_store(session, user)
     variants = _expand(spec.variants, spec.grid, include_baseline=True)
     brought = _new_library_specs(store, spec.library)
     base = _load_base(store, spec.base.assembly, spec.base.revision)
     variants = _prepare(store, base, variants, [s.name for s in brought if s.type == "material"])
-    _check_size(len(variants), len(spec.speeds_kmh), spec.max_jobs, spec.confirm)
+    _check_size(len(variants), len(spec.speeds_kmh), spec.max_jobs, spec.confirm, limits.max_jobs)
     for new_spec in brought:
         store.put(new_spec)
     planned = _materialise(store, base, variants)
-    _check_runnable(session, planned, spec.speeds_kmh, spec.settings)
+    _check_runnable(session, planned, spec.speeds_kmh, spec.settings, limits)
     study = Study(
+        project_id=project_id,
         name=spec.name,
         description=spec.description,
         base_assembly=base.assembly,
@@ -227,7 +238,10 @@ def check_study(session: Session, spec: StudySpec, user: str, store: bridge.Spec
     base = _load_base(store, spec.base.assembly, spec.base.revision)
     variants = _prepare(store, base, variants, [s.name for s in brought if s.type == "material"])
     n_jobs = len(variants) * len(spec.speeds_kmh)
+    hard_limit = StudyLimits.of().max_jobs
     return {
+        "over_hard_limit": n_jobs > hard_limit,
+        "hard_limit": hard_limit,
         "name": spec.name,
         "base_assembly": base.assembly,
         "base_revision": base.revision,
@@ -248,9 +262,11 @@ def extend_study(
     user: str,
     queue: JobQueue | None = None,
     store: bridge.SpecStore | None = None,
+    limits: StudyLimits | None = None,
 ) -> Study:
     """Add variants and/or speeds: new variants run at every speed, new speeds for every variant. Commits."""
-    study = get_study(session, study_id)
+    limits = limits or StudyLimits.of()
+    study = _study_to_run(session, study_id)
     if study.cancelled_at is not None:
         raise StudyConflictError(f"study {study_id} was cancelled; create a new study instead of extending it")
     new_speeds = [float(s) for s in extension.speeds_kmh if float(s) not in study.speeds_kmh]
@@ -265,11 +281,14 @@ def extend_study(
     base = _load_base(store, study.base_assembly, study.base_revision)
     variants = _prepare(store, base, variants)
     n_new = len(variants) * (len(study.speeds_kmh) + len(new_speeds)) + len(study.variants) * len(new_speeds)
-    _check_size(n_new, 1, int(study.spec.get("max_jobs", 500)), extension.confirm)
+    # counted, not len(study.runs): loading that collection now would leave it stale after the new runs
+    n_runs = session.scalar(select(func.count()).select_from(StudyRun).where(StudyRun.study_id == study.id))
+    n_total = n_new + int(n_runs or 0)
+    _check_size(n_new, 1, int(study.spec.get("max_jobs", 500)), extension.confirm, limits.max_jobs, n_total)
     planned = _materialise(store, base, variants)
     speeds = [*study.speeds_kmh, *new_speeds]
     settings = RunSettings.model_validate(study.settings)
-    _check_runnable(session, planned, speeds, settings)
+    _check_runnable(session, planned, speeds, settings, limits)
     if new_speeds:
         existing = [_Planned(_as_variant(v), v.assembly, v.assembly_revision) for v in study.variants]
         _submit_speeds(session, study, existing, new_speeds, user, queue)
@@ -309,7 +328,7 @@ def _as_variant(row: StudyVariant) -> Variant:
 
 def cancel_study(session: Session, study_id: int, user: str) -> Study:
     """Cancel every unfinished job of the study. Commits."""
-    study = get_study(session, study_id)
+    study = _study_to_run(session, study_id)
     _cancel_jobs(session, [run.job_id for run in study.runs], user)
     study.cancelled_at = study.cancelled_at or datetime.now(UTC)
     session.commit()
@@ -326,45 +345,22 @@ def _cancel_jobs(session: Session, job_ids: Sequence[int], user: str) -> None:
                 raise
 
 
-def get_study(session: Session, study_id: int) -> Study:
-    study = session.get(Study, study_id)
-    if study is None:
-        raise StudyNotFoundError(f"study {study_id} does not exist")
+def _study_to_run(session: Session, study_id: int) -> Study:
+    """A study the principal may run jobs in; the session's scope moves to the study's project, so the
+    variant revisions and jobs it adds belong there too."""
+    study = get_study(session, study_id)
+    scope = scope_of(session)
+    if not scope.can(RUN, study.project_id):
+        raise StudyForbiddenError(f"study {study_id}: {scope.user} cannot run jobs in its project")
+    bind_scope(session, replace(scope, project_id=study.project_id, explicit=True))
     return study
 
 
-def list_studies(session: Session, limit: int = 50, offset: int = 0) -> tuple[list[Study], int]:
-    total = int(session.execute(select(func.count()).select_from(Study)).scalar_one())
-    page = session.execute(select(Study).order_by(Study.id.desc()).limit(limit).offset(offset)).scalars()
-    return list(page), total
-
-
-def run_records(session: Session, study: Study) -> list[tuple[StudyRun, Any]]:
-    """Each run with its job row (through the jobs interface)."""
-    return [(run, interface.get(session, run.job_id)) for run in study.runs]
-
-
-def progress(study: Study, jobs: Sequence[Any]) -> dict[str, Any]:
-    """The study's progress as a whole: counts per state and the mean job progress."""
-    counts: dict[str, int] = {}
-    for job in jobs:
-        counts[job.state] = counts.get(job.state, 0) + 1
-    finished = sum(counts.get(s, 0) for s in FINAL_STATES)
-    fraction = (
-        sum(1.0 if j.state in FINAL_STATES else float(j.progress or 0) for j in jobs) / len(jobs) if jobs else 1.0
-    )
-    if study.cancelled_at is not None:
-        state = "cancelled"
-    elif finished == len(jobs):
-        state = "finished"
-    else:
-        state = "running" if counts.get("running") or finished else "queued"
-    return {"state": state, "total": len(jobs), "counts": counts, "fraction": fraction, "finished": finished}
-
-
-def comparison(study: Study, records: Sequence[tuple[StudyRun, Any]], significance_k: float = 1.0) -> Comparison:
-    runs = [RunRecord(run.variant.name, run.speed_kmh, job.state, job.summary, str(job.id)) for run, job in records]
-    return compare(runs, [v.name for v in study.variants], study.speeds_kmh, significance_k=significance_k)
+def _runnable_project(session: Session) -> int:
+    try:
+        return runnable_project(session)
+    except JobError as exc:
+        raise (StudyForbiddenError if exc.status_code == 403 else StudyNotFoundError)(str(exc)) from exc
 
 
 def library_store(session: Session, user: str) -> bridge.SpecStore:
@@ -399,9 +395,15 @@ def _expand(variants: Sequence[Any], grid: Sequence[Any], include_baseline: bool
         raise StudyInputError(str(exc)) from exc
 
 
-def _check_size(n_variants: int, n_speeds: int, max_jobs: int, confirm: bool) -> None:
+def _check_size(
+    n_variants: int, n_speeds: int, max_jobs: int, confirm: bool, hard_limit: int, n_total: int | None = None
+) -> None:
+    """The study's own ``max_jobs`` (confirm lifts it) and the server's hard limit (nothing lifts it)."""
     from telasto.studies.variants import StudySizeError
 
+    total = n_variants * n_speeds if n_total is None else n_total
+    if total > hard_limit:
+        raise StudyInputError(f"n_jobs: {total} jobs is more than the {hard_limit} this server allows per study")
     try:
         check_size(n_variants, n_speeds, max_jobs, confirm)
     except StudySizeError as exc:

@@ -10,12 +10,15 @@ from __future__ import annotations
 
 from typing import Any
 
-from pydantic import BaseModel, ConfigDict, Field, field_validator, model_validator
+from pydantic import BaseModel, ConfigDict, Field, FiniteFloat, field_validator, model_validator
+
+from telasto.library.specs.common import MAX_DB_INT, RevisionNumber, require_finite_values
 
 DEFAULT_MAX_JOBS = 500
 NAME_PATTERN = r"^[A-Za-z0-9][A-Za-z0-9_.+=-]{0,119}$"
 
-ChangeValue = float | int | str | bool | list[float]
+# Finite only: a NaN or an infinity in a change would pass to the simulation as a design value.
+ChangeValue = FiniteFloat | int | str | bool | list[FiniteFloat]
 
 
 class _Strict(BaseModel):
@@ -24,7 +27,7 @@ class _Strict(BaseModel):
 
 class BaseRef(_Strict):
     assembly: str = Field(min_length=1, description="name of the base assembly")
-    revision: int | None = Field(default=None, ge=1, description="revision; null = the latest")
+    revision: RevisionNumber | None = Field(default=None, description="revision; null = the latest")
 
 
 class VariantSpec(_Strict):
@@ -73,7 +76,12 @@ class RunSettings(_Strict):
     end_time_s: float = Field(default=9.0, gt=0, le=600)
     window_s: tuple[float, float] = (6.0, 9.0)
     solver: dict[str, Any] | None = None
-    priority: int = 0
+    priority: int = Field(default=0, ge=-100, le=100, description="as a job's priority: higher runs first")
+
+    @field_validator("solver")
+    @classmethod
+    def _finite_solver_values(cls, solver: dict[str, Any] | None) -> dict[str, Any] | None:
+        return require_finite_values(solver, "solver")
 
     @model_validator(mode="after")
     def _window_inside(self) -> RunSettings:
@@ -91,7 +99,7 @@ class StudySpec(_Strict):
     variants: list[VariantSpec] = Field(default_factory=list)
     grid: list[GridAxis] = Field(default_factory=list)
     settings: RunSettings = Field(default_factory=RunSettings)
-    max_jobs: int = Field(default=DEFAULT_MAX_JOBS, ge=1)
+    max_jobs: int = Field(default=DEFAULT_MAX_JOBS, ge=1, le=MAX_DB_INT)
     confirm: bool = False
     library: list[dict[str, Any]] = Field(
         default_factory=list,

@@ -15,6 +15,7 @@ import yaml
 from pydantic import BaseModel, ValidationError
 
 from telasto.library.seed_files import SAFE_LOADER
+from telasto.library.specs.text_checks import bad_text
 
 M = TypeVar("M", bound=BaseModel)
 MAX_PROBLEMS = 5
@@ -37,6 +38,8 @@ def parse_text(text: str, as_json: bool = False) -> dict[str, Any]:
             data = json.loads(text)
         except json.JSONDecodeError as exc:
             raise SpecTextError(f"line {exc.lineno}: not valid JSON: {exc.msg}", exc.lineno) from exc
+        except RecursionError as exc:  # JSON nested deeper than the interpreter's stack (YAML stops on its own)
+            raise SpecTextError("body: not valid JSON: nested too deeply") from exc
     else:
         try:
             data = yaml.load(text, Loader=SAFE_LOADER)
@@ -47,6 +50,9 @@ def parse_text(text: str, as_json: bool = False) -> dict[str, Any]:
             raise SpecTextError(f"{where}not valid YAML: {problem}", line) from exc
     if not isinstance(data, dict):
         raise SpecTextError("body: expected a mapping (name, base, speeds_kmh, variants / grid, ...)")
+    unstorable = bad_text(data)
+    if unstorable is not None:
+        raise SpecTextError(": ".join(unstorable))
     return data
 
 

@@ -2,7 +2,8 @@
 
 ``start(settings)`` is called by the app at start-up (embedded mode) and returns a handle whose ``stop()`` the
 app calls at shutdown. The server binds to the app's host only; viser moves to the next free port when the
-configured one is taken, so the handle reports the port actually bound (``handle.port``).
+configured one is taken, so the handle reports the port actually bound (``handle.port``). Each client's
+session calls the API with the credential of the browser user who opened it (``telasto.viewer.identity``).
 """
 
 from __future__ import annotations
@@ -14,6 +15,7 @@ from dataclasses import dataclass, field
 import viser
 
 from telasto.config import Settings
+from telasto.viewer.identity import client_identity
 from telasto.viewer.selection import client_request_path, parse_selection
 from telasto.viewer.session import ClientSession
 from telasto.viewer.source import ApiSource, api_base_url
@@ -62,7 +64,8 @@ def _connect(handle: ViewerHandle, client: viser.ClientHandle) -> None:
     client.camera.up_direction = (0.0, 0.0, 1.0)
     client.camera.position = CAMERA_POSITION
     client.camera.look_at = CAMERA_LOOK_AT
-    session = ClientSession(client, ApiSource(handle.api_url))
+    identity = client_identity(handle.server, client.client_id)  # the view acts as the browser's user
+    session = ClientSession(client, ApiSource(handle.api_url, identity=identity))
     with handle.lock:
         handle.sessions[client.client_id] = session
     session.open(parse_selection(client_request_path(handle.server, client.client_id)))

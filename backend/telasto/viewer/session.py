@@ -87,9 +87,10 @@ class ClientSession:
         job = self.source.job(job_id)
         record = RunRecord(job_id=str(job["id"]))
         record.apply_job(job)
-        rig = self.source.rig(str(job["assembly"]), job.get("revision"))
+        project = self.source.project_name(job.get("project_id"))  # the job's names resolve in its project
+        rig = self.source.rig(str(job["assembly"]), job.get("revision"), project)
         self._header.content = f"**Run {job['id']}** · {job['assembly']} rev {job.get('revision', '?')}"
-        self.show_rig(rig, self._arms_of(str(job["assembly"]), job.get("revision")))
+        self.show_rig(rig, self._arms_of(str(job["assembly"]), job.get("revision"), project))
         if self._run_panel is None:
             with self._tab_group().add_tab("Run", viser.Icon.PLAYER_PLAY):
                 self._run_panel = RunPanel(self.client.gui, self._show_frame)
@@ -100,6 +101,11 @@ class ClientSession:
         self._start(self._read_events, record)
         if not self._threads or not any(t.name.endswith("ticker") and t.is_alive() for t in self._threads):
             self._start(self._tick_forever)
+
+    @property
+    def header(self) -> str:
+        """The panel's headline: what is shown, or why nothing is."""
+        return str(self._header.content)
 
     @property
     def rig(self) -> Type1Rig | None:
@@ -126,16 +132,17 @@ class ClientSession:
             return False
         return True
 
-    def _arms_of(self, assembly: str, revision: int | None) -> list[ArmLink]:
+    def _arms_of(self, assembly: str, revision: int | None, project: str | None = None) -> list[ArmLink]:
         """Arm links from the hardpoints of the assembly's rear-suspension subsystem and its template."""
         try:
-            spec = self.source.item("assemblies", assembly, revision)["spec"]
+            spec = self.source.item("assemblies", assembly, revision, project)["spec"]
             specs: list[Any] = []
             for ref in (spec.get("subsystems") or {}).values():
                 name = ref["name"] if isinstance(ref, dict) else str(ref)
-                subsystem = self.source.item("subsystems", name)["spec"]
+                subsystem = self.source.item("subsystems", name, project=project)["spec"]
                 if subsystem.get("template") == "rear_suspension":
-                    specs += [self.source.item("templates", subsystem["based_on"])["spec"], subsystem]
+                    based_on = self.source.item("templates", subsystem["based_on"], project=project)["spec"]
+                    specs += [based_on, subsystem]
         except (SourceError, KeyError, TypeError):
             return []  # arms are decoration: the view works without them
         points: dict[str, tuple[float, float, float]] = {}

@@ -1,7 +1,9 @@
 """Where the view gets its data: the app's own REST API (docs/CONTRACTS.md), over HTTP.
 
 Going through the public API (not the database) keeps the viewer a client like any other: it works the same
-in embedded mode (viewer inside the app process) and when it runs next to a remote server.
+in embedded mode (viewer inside the app process) and when it runs next to a remote server. In team mode each
+source carries the credential of the browser user it serves (``telasto.viewer.identity``), so the API's access
+rules apply to the view exactly as to that user's own requests.
 """
 
 from __future__ import annotations
@@ -13,7 +15,9 @@ from typing import Any
 import httpx
 
 from telasto.config import Settings
+from telasto.db.models_auth import DEFAULT_PROJECT_ID
 from telasto.sim.rig import Type1Rig
+from telasto.viewer.identity import ClientIdentity
 
 
 class SourceError(RuntimeError):
@@ -42,12 +46,19 @@ def parse_sse_lines(lines: Iterator[str]) -> Iterator[dict[str, Any]]:
 
 
 class ApiSource:
-    """A small synchronous client of the telasto API for one viewer session."""
+    """A small synchronous client of the telasto API for one viewer session, as the session's user."""
 
     def __init__(
-        self, base_url: str, timeout_s: float = 10.0, transport: httpx.BaseTransport | None = None
+        self,
+        base_url: str,
+        timeout_s: float = 10.0,
+        transport: httpx.BaseTransport | None = None,
+        identity: ClientIdentity | None = None,
     ) -> None:
-        self._client = httpx.Client(base_url=base_url, timeout=timeout_s, transport=transport)
+        self.identity = identity or ClientIdentity()
+        self._client = httpx.Client(
+            base_url=base_url, timeout=timeout_s, transport=transport, headers=self.identity.headers()
+        )
 
     def close(self) -> None:
         self._client.close()
@@ -59,12 +70,29 @@ class ApiSource:
             raise SourceError(f"cannot reach the API ({exc.__class__.__name__})") from exc
         return _json_or_raise(response)
 
-    def rig(self, assembly: str, revision: int | None = None) -> Type1Rig:
-        return Type1Rig.model_validate(self._get(f"/api/assemblies/{assembly}/rig", revision=revision))
+    def rig(self, assembly: str, revision: int | None = None, project: str | None = None) -> Type1Rig:
+        path = f"/api/assemblies/{assembly}/rig"
+        return Type1Rig.model_validate(self._get(path, revision=revision, project=project))
 
-    def item(self, kind: str, name: str, revision: int | None = None) -> dict[str, Any]:
+    def item(
+        self, kind: str, name: str, revision: int | None = None, project: str | None = None
+    ) -> dict[str, Any]:
         path = f"/api/{kind}/{name}" if revision is None else f"/api/{kind}/{name}/revisions/{revision}"
-        return dict(self._get(path))
+        return dict(self._get(path, project=project))
+
+    def project_name(self, project_id: Any) -> str | None:
+        """The name of the job project ``project_id``, for ``?project=`` (None: the default one, or not found).
+
+        The job answer names its project by id only; each readable project's job list shows its id (the
+        job's own project lists at least that job), so one short look-up per project finds it."""
+        if not isinstance(project_id, int) or project_id == DEFAULT_PROJECT_ID:
+            return None
+        for project in self._get("/api/projects").get("items", []):
+            name = str(project["name"])
+            jobs = self._get("/api/jobs", project=name, limit=1).get("items", [])
+            if jobs and jobs[0].get("project_id") == project_id:
+                return name
+        return None
 
     def names(self, kind: str, limit: int = 200) -> list[str]:
         return [str(item["name"]) for item in self._get(f"/api/{kind}", limit=limit).get("items", [])]

@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-from typing import Annotated
-
-from fastapi import Query
-
 from telasto.api.deps import SessionDep
+from telasto.api.schemas_common import RevisionQuery
 from telasto.library import service
 from telasto.library.routes import design_router, library_errors
 from telasto.sim.rig import Type1Rig
@@ -15,8 +12,6 @@ router = design_router("assemblies")
 
 
 @router.get("/{name}/rig", response_model=Type1Rig, summary="The resolved type-1 rig (SI, side view)")
-def assembly_rig(
-    session: SessionDep, name: str, revision: Annotated[int | None, Query(ge=1)] = None
-) -> Type1Rig:
+def assembly_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> Type1Rig:
     with library_errors():
         return service.load_rig(session, name, revision)

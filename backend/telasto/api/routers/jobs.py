@@ -9,6 +9,7 @@ import asyncio
 import json
 from collections.abc import AsyncIterator, Iterator
 from contextlib import contextmanager
+from dataclasses import dataclass, replace
 from typing import Annotated, Any
 
 import telasto_jobs.interface as interface
@@ -16,15 +17,27 @@ from fastapi import APIRouter, Depends, Header, HTTPException, Query, Request
 from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import Response, StreamingResponse
 from sqlalchemy.orm import Session, sessionmaker
+from telasto_jobs.errors import JobNotFoundError
 from telasto_jobs.interface import JobError, JobQueue, Resolver, library_resolver, make_queue
 
-from telasto.api.deps import EngineDep, SessionDep, get_app_settings
+from telasto.api.deps import (
+    CurrentUser,
+    EngineDep,
+    PrincipalDep,
+    SessionDep,
+    SettingsDep,
+    SubmissionRate,
+    get_app_settings,
+    request_token,
+)
+from telasto.api.schemas_common import MAX_DB_INT, IdPath, OffsetQuery
 from telasto.api.schemas_jobs import JobCreate, JobList, JobPublic
+from telasto.auth import service as auth_service
+from telasto.auth.access import Scope, bind_scope, scope_of
 from telasto.db.session import session_factory
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 
-EMBEDDED_USER = "local"
 POLL_INTERVAL_S = 0.2
 KEEPALIVE_S = 15.0
 FINAL_STATES = ("succeeded", "failed", "diverged", "cancelled")
@@ -45,7 +58,6 @@ def get_resolver() -> Resolver:
 
 
 ResolverDep = Annotated[Resolver, Depends(get_resolver)]
-UserHeader = Annotated[str | None, Header(alias="X-Telasto-User", max_length=200)]
 
 
 @contextmanager
@@ -56,12 +68,20 @@ def _http_errors() -> Iterator[None]:
         raise HTTPException(status_code=exc.status_code, detail=str(exc)) from exc
 
 
-@router.post("", status_code=202, response_model=JobPublic)
+@router.post("", status_code=202, response_model=JobPublic, dependencies=[SubmissionRate])
 def submit_job(
-    body: JobCreate, request: Request, session: SessionDep, resolver: ResolverDep, user: UserHeader = None
+    body: JobCreate,
+    request: Request,
+    session: SessionDep,
+    resolver: ResolverDep,
+    user: CurrentUser,
+    settings: SettingsDep,
 ) -> JobPublic:
+    """Queue a run in the request's project (``?project=``); 429 over the per-user rate."""
     with _http_errors():
-        job = interface.submit(session, body, user or EMBEDDED_USER, queue=_queue(request), resolver=resolver)
+        job = interface.submit(
+            session, body, user, queue=_queue(request), resolver=resolver, max_end_time_s=settings.max_end_time_s
+        )
     return interface.to_public(job)
 
 
@@ -72,7 +92,7 @@ def list_jobs(
     assembly: str | None = None,
     user: str | None = None,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: OffsetQuery = 0,
 ) -> JobList:
     with _http_errors():
         jobs, total = interface.list_jobs(session, state, assembly, user, limit, offset)
@@ -80,15 +100,15 @@ def list_jobs(
 
 
 @router.get("/{job_id}", response_model=JobPublic)
-def get_job(job_id: int, session: SessionDep) -> JobPublic:
+def get_job(job_id: IdPath, session: SessionDep) -> JobPublic:
     with _http_errors():
         return interface.to_public(interface.get(session, job_id))
 
 
 @router.post("/{job_id}/cancel", response_model=JobPublic)
-def cancel_job(job_id: int, session: SessionDep, user: UserHeader = None) -> JobPublic:
+def cancel_job(job_id: IdPath, session: SessionDep, user: CurrentUser) -> JobPublic:
     with _http_errors():
-        return interface.to_public(interface.cancel(session, job_id, user or EMBEDDED_USER))
+        return interface.to_public(interface.cancel(session, job_id, user))
 
 
 def _download(request: Request, session: Session, job_id: int, fmt: str, kind: str) -> Response:
@@ -102,25 +122,44 @@ def _download(request: Request, session: Session, job_id: int, fmt: str, kind: s
 
 
 @router.get("/{job_id}/results.csv")
-def results_csv(job_id: int, request: Request, session: SessionDep) -> Response:
+def results_csv(job_id: IdPath, request: Request, session: SessionDep) -> Response:
     return _download(request, session, job_id, "csv", "series")
 
 
 @router.get("/{job_id}/results.parquet")
-def results_parquet(job_id: int, request: Request, session: SessionDep) -> Response:
+def results_parquet(job_id: IdPath, request: Request, session: SessionDep) -> Response:
     return _download(request, session, job_id, "parquet", "series")
 
 
 @router.get("/{job_id}/poses.parquet")
-def poses_parquet(job_id: int, request: Request, session: SessionDep) -> Response:
+def poses_parquet(job_id: IdPath, request: Request, session: SessionDep) -> Response:
     return _download(request, session, job_id, "parquet", "poses")
 
 
+@dataclass(frozen=True)
+class StreamAccess:
+    """Who reads a stream: the request's scope, and (team mode) its token, looked up again at every poll so
+    that a revoked token or a lost membership ends the stream at once."""
+
+    scope: Scope
+    token: str | None = None
+
+    def bind(self, session: Session) -> None:
+        scope = self.scope
+        if self.token is not None:
+            principal = auth_service.principal_for_token(session, self.token)
+            if principal is None:
+                raise JobNotFoundError("the stream's token was revoked")
+            scope = replace(scope, principal=principal)
+        bind_scope(session, scope)
+
+
 def _fetch_events(
-    sessions: sessionmaker[Session], job_id: int, seq: int
+    sessions: sessionmaker[Session], access: StreamAccess, job_id: int, seq: int
 ) -> tuple[list[dict[str, Any]], bool]:
     """Events after ``seq`` and whether the stream is exhausted (job finished, nothing left to send)."""
     with sessions() as session:
+        access.bind(session)
         events = [
             {"seq": event.seq, "kind": event.kind, "data": event.data}
             for event in interface.events_after(session, job_id, seq)
@@ -134,10 +173,15 @@ def _is_final(event: dict[str, Any]) -> bool:
     return event["kind"] == "state" and event["data"].get("state") in FINAL_STATES
 
 
-async def _event_stream(sessions: sessionmaker[Session], job_id: int, after: int) -> AsyncIterator[str]:
+async def _event_stream(
+    sessions: sessionmaker[Session], access: StreamAccess, job_id: int, after: int
+) -> AsyncIterator[str]:
     seq, idle_s = after, 0.0
     while True:
-        events, exhausted = await run_in_threadpool(_fetch_events, sessions, job_id, seq)
+        try:
+            events, exhausted = await run_in_threadpool(_fetch_events, sessions, access, job_id, seq)
+        except JobError:  # the job is gone or no longer readable
+            return
         if exhausted:
             return
         for event in events:
@@ -157,11 +201,13 @@ async def _event_stream(sessions: sessionmaker[Session], job_id: int, after: int
 
 @router.get("/{job_id}/events")
 def job_events(
-    job_id: int,
+    job_id: IdPath,
+    request: Request,
     session: SessionDep,
     engine: EngineDep,
-    after: Annotated[int, Query(ge=0)] = 0,
-    last_event_id: Annotated[int | None, Header(alias="Last-Event-ID", ge=0)] = None,
+    principal: PrincipalDep,
+    after: Annotated[int, Query(ge=0, le=MAX_DB_INT)] = 0,
+    last_event_id: Annotated[int | None, Header(alias="Last-Event-ID", ge=0, le=MAX_DB_INT)] = None,
 ) -> StreamingResponse:
     """Server-sent events after seq ``after`` (or a client's Last-Event-ID) to the final state."""
     with _http_errors():
@@ -170,5 +216,6 @@ def job_events(
     headers = {"Cache-Control": "no-cache", "X-Accel-Buffering": "no"}
     # SSE streams open short sessions (one per poll) on the app's engine, not one for the whole stream; the
     # engine comes through the dependency so that overrides (tests, plugins) reach the stream too.
-    stream = _event_stream(session_factory(engine), job_id, start)
+    access = StreamAccess(scope_of(session), request_token(request) if principal.user_id is not None else None)
+    stream = _event_stream(session_factory(engine), access, job_id, start)
     return StreamingResponse(stream, media_type="text/event-stream", headers=headers)

@@ -22,13 +22,11 @@ import httpx
 import websockets
 from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisconnect
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse, Response
-from sqlalchemy.exc import SQLAlchemyError
-from sqlalchemy.orm import Session
 
 from telasto import __version__
-from telasto.api.deps import SessionDep
+from telasto.api.deps import USER_HEADER, EngineDep, engine_of, request_token
+from telasto.api.page_access import PageLogin, PagePrincipal, can_see, connection_principal
 from telasto.config import get_settings
-from telasto.db.models_studies import Study
 
 router = APIRouter(include_in_schema=False)
 
@@ -46,6 +44,7 @@ PAGES: dict[str, tuple[str, str]] = {  # page key -> (title, nav label)
     "study": ("Study", ""),
     "validation": ("Validation", "Validation"),
     "notfound": ("Not found", ""),
+    "login": ("Log in", ""),
 }
 PARENT = {"run": "runs", "study": "studies"}  # a detail page marks its list in the nav
 SAFE_SEGMENT = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,119}$")
@@ -68,47 +67,44 @@ def render_page(page: str, **values: str) -> str:
     return layout.safe_substitute(title=title, nav=nav, content=body, page=page, version=__version__)
 
 
-@router.get("/", response_class=HTMLResponse)
+# Pages need a log-in in team mode (a redirect to /login); the static assets do not (the log-in page uses them).
+pages = APIRouter(dependencies=[PageLogin])
+
+
+@pages.get("/", response_class=HTMLResponse)
 def library_page() -> str:
     return render_page("library")
 
 
-@router.get("/runs", response_class=HTMLResponse)
+@pages.get("/runs", response_class=HTMLResponse)
 def runs_page() -> str:
     return render_page("runs")
 
 
-@router.get("/runs/{job_id}", response_class=HTMLResponse)
-def run_page(job_id: str) -> str:
-    if not job_id.replace("-", "").isalnum():
-        raise HTTPException(status_code=404, detail="no such run")
-    return render_page("run", job_id=job_id)
+@pages.get("/runs/{job_id}", response_class=HTMLResponse)
+def run_page(job_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLResponse:
+    """The run's page; an id that is not a run this principal can read gets the friendly 404 page."""
+    if not job_id.isdigit() or len(job_id) > 12 or can_see(engine, principal, "job", job_id) is False:
+        return not_found_page(f"There is no run {job_id[:40]}.", "/runs", "all runs")
+    return HTMLResponse(render_page("run", job_id=job_id))
 
 
-@router.get("/compare", response_class=HTMLResponse)
+@pages.get("/compare", response_class=HTMLResponse)
 def compare_page() -> str:
     return render_page("compare")
 
 
-@router.get("/studies", response_class=HTMLResponse)
+@pages.get("/studies", response_class=HTMLResponse)
 def studies_page() -> str:
     return render_page("studies")
 
 
-@router.get("/studies/{study_id}", response_class=HTMLResponse)
-def study_page(study_id: str, session: SessionDep) -> HTMLResponse:
-    """The study's page at its stable URL; an id that is not a study gets a friendly 404 page."""
-    if not study_id.isdigit() or len(study_id) > 12 or _study_known(session, int(study_id)) is False:
+@pages.get("/studies/{study_id}", response_class=HTMLResponse)
+def study_page(study_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLResponse:
+    """The study's page at its stable URL; an id that is not a readable study gets a friendly 404 page."""
+    if not study_id.isdigit() or len(study_id) > 12 or can_see(engine, principal, "study", study_id) is False:
         return not_found_page(f"There is no study {study_id[:40]}.", "/studies", "all studies")
     return HTMLResponse(render_page("study", study_id=study_id))
-
-
-def _study_known(session: Session, study_id: int) -> bool | None:
-    """Whether the study exists; None when the database cannot say (the page then asks the API itself)."""
-    try:
-        return session.get(Study, study_id) is not None
-    except SQLAlchemyError:
-        return None
 
 
 def not_found_page(message: str, back_href: str, back_label: str) -> HTMLResponse:
@@ -118,12 +114,12 @@ def not_found_page(message: str, back_href: str, back_label: str) -> HTMLRespons
     return HTMLResponse(body, status_code=404)
 
 
-@router.get("/validation", response_class=HTMLResponse)
+@pages.get("/validation", response_class=HTMLResponse)
 def validation_page() -> str:
     return render_page("validation")
 
 
-@router.get("/terra", response_class=HTMLResponse)
+@pages.get("/terra", response_class=HTMLResponse)
 def terra_page() -> str:
     return render_page("terra")
 
@@ -131,8 +127,12 @@ def terra_page() -> str:
 @router.get("/static/{path:path}")
 def static_file(path: str) -> FileResponse:
     """A file under ``api/static``; paths leaving that folder are refused."""
-    target = (STATIC_DIR / path).resolve()
-    if not target.is_file() or STATIC_DIR.resolve() not in target.parents:
+    try:
+        target = (STATIC_DIR / path).resolve()
+        found = target.is_file() and STATIC_DIR.resolve() in target.parents
+    except (ValueError, OSError):  # a NUL byte or a name longer than the file system allows: not a file here
+        found = False
+    if not found:
         raise HTTPException(status_code=404, detail="no such file")
     return FileResponse(target, headers={"Cache-Control": "no-cache"})
 
@@ -151,19 +151,21 @@ def viewer_address(app: Any) -> tuple[str, int]:
     return host, settings.viewer_port
 
 
-@router.get("/viewer")
+@pages.get("/viewer")
 def viewer_root() -> RedirectResponse:
     return RedirectResponse("/viewer/")
 
 
-@router.get("/viewer/{path:path}")
-async def viewer_http(path: str, request: Request) -> Response:
+@pages.get("/viewer/{path:path}")
+async def viewer_http(path: str, request: Request, principal: PagePrincipal, engine: EngineDep) -> Response:
     """The viser client page; a selection (``job/<id>``, ``assembly/<name>``, ``?job=``) becomes its socket.
 
     The client page itself is always served at ``/viewer/``; the selection travels in the websocket URL
     (``?websocket=ws://<this host>/viewer/job/<id>``), which the client opens and the relay passes on.
     """
     selection = _selection_path(path, request)
+    if selection and _selection_visible(engine, principal, selection) is False:
+        return not_found_page("There is nothing to view at this address.", "/runs", "all runs")
     if selection:
         scheme = "wss" if request.url.scheme == "https" else "ws"
         socket_url = f"{scheme}://{request.headers.get('host', request.url.netloc)}/viewer/{selection}"
@@ -194,6 +196,17 @@ def _selection_path(path: str, request: Request) -> str:
     return ""
 
 
+def _selection_visible(engine: Any, principal: Any, selection: str) -> bool | None:
+    """Whether the principal may read the job or assembly a viewer selection names (``job/7``, ``assembly/x``)."""
+    kind, _, rest = selection.partition("/")
+    key = rest.split("/", 1)[0]
+    if kind == "job":
+        return can_see(engine, principal, "job", key)
+    if kind == "assembly":
+        return can_see(engine, principal, "assembly", key)
+    return True
+
+
 def _viewer_down_page() -> str:
     return (
         "<!doctype html><meta charset=utf-8><title>3D view unavailable</title>"
@@ -208,12 +221,18 @@ async def viewer_socket(websocket: WebSocket, path: str) -> None:
     """Relay one viser websocket both ways, keeping the client's ``viser-v<version>`` subprotocol and path."""
     offered = [p.strip() for p in websocket.headers.get("sec-websocket-protocol", "").split(",") if p.strip()]
     protocol = next((p for p in offered if p.startswith("viser-v")), None)
+    engine = engine_of(websocket.app, getattr(websocket.app.state, "settings", None) or get_settings())
+    principal = connection_principal(websocket, engine)
+    selection = "/".join(p for p in path.split("/") if p)
+    if principal is None or (selection and _selection_visible(engine, principal, selection) is False):
+        await websocket.close(code=1008, reason="not found or not logged in")
+        return
     host, port = viewer_address(websocket.app)
     upstream_url = f"ws://{host}:{port}/{path}"
     try:
         upstream = await websockets.connect(
             upstream_url, subprotocols=[protocol] if protocol else None,  # type: ignore[list-item]
-            max_size=None, compression=None, open_timeout=10,
+            max_size=None, compression=None, open_timeout=10, additional_headers=_credential_headers(websocket),
         )  # fmt: skip
     except (OSError, websockets.WebSocketException):
         await websocket.close(code=1011, reason="3D view server unavailable")
@@ -221,6 +240,17 @@ async def viewer_socket(websocket: WebSocket, path: str) -> None:
     await websocket.accept(subprotocol=protocol)
     async with upstream:
         await _pump_both_ways(websocket, upstream)
+
+
+def _credential_headers(websocket: WebSocket) -> dict[str, str]:
+    """The browser's credential for the viser server, whose view calls the API as this user
+    (``telasto.viewer.identity``): its token (header or session cookie) as Bearer, and the embedded label."""
+    token = request_token(websocket)
+    headers = {"Authorization": f"Bearer {token}"} if token else {}
+    label = websocket.headers.get(USER_HEADER)
+    if label:
+        headers[USER_HEADER] = label
+    return headers
 
 
 async def _pump_both_ways(browser: WebSocket, upstream: Any) -> None:
@@ -252,3 +282,6 @@ async def _pump_both_ways(browser: WebSocket, upstream: Any) -> None:
                 await task
         with contextlib.suppress(RuntimeError, WebSocketDisconnect):
             await browser.close()  # already closed when the browser left first
+
+
+router.include_router(pages)  # after every page route is defined: include_router copies the routes

@@ -20,7 +20,8 @@ from sqlalchemy.orm import Session
 from telasto_jobs.errors import JobError
 from telasto_jobs.queue import JobQueue, make_queue
 
-from telasto.api.deps import BodyLimit, CurrentUser, SessionDep, SettingsDep
+from telasto.api.deps import BodyLimit, CurrentUser, SessionDep, SettingsDep, SubmissionRate
+from telasto.api.schemas_common import IdPath, OffsetQuery
 from telasto.api.schemas_studies import (
     MeasurementList,
     MeasurementPublic,
@@ -31,6 +32,7 @@ from telasto.api.schemas_studies import (
     ValidationResult,
     VariantsExtension,
 )
+from telasto.config import Settings
 from telasto.studies import measurement_service as measurements
 from telasto.studies import service, views
 from telasto.studies.compare import to_csv
@@ -95,7 +97,7 @@ def _http_errors() -> Iterator[None]:
 
 
 @router.post("/api/studies", status_code=201, response_model=StudyPublic, openapi_extra=SPEC_BODY,
-             dependencies=[BodyLimit])  # fmt: skip
+             dependencies=[BodyLimit, SubmissionRate])  # fmt: skip
 async def create_study(
     request: Request,
     session: SessionDep,
@@ -106,12 +108,13 @@ async def create_study(
 ) -> Any:
     """A study from a spec as JSON or YAML (``Content-Type: application/yaml``); 201 and the study view."""
     spec = await _spec_body(request, StudySpec, settings.max_body_bytes, confirm)
-    return await run_in_threadpool(_create, session, spec, user, queue)
+    return await run_in_threadpool(_create, session, spec, user, queue, settings)
 
 
-def _create(session: Session, spec: StudySpec, user: str, queue: JobQueue) -> dict[str, Any]:
+def _create(session: Session, spec: StudySpec, user: str, queue: JobQueue, settings: Settings) -> dict[str, Any]:
+    limits = service.StudyLimits.of(settings)
     with _http_errors():
-        return views.study_view(session, service.create_study(session, spec, user, queue=queue))
+        return views.study_view(session, service.create_study(session, spec, user, queue=queue, limits=limits))
 
 
 @router.post("/api/studies/check", openapi_extra=SPEC_BODY, dependencies=[BodyLimit])
@@ -132,29 +135,30 @@ def _check(session: Session, spec: StudySpec, user: str) -> dict[str, Any]:
 def list_studies(
     session: SessionDep,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: OffsetQuery = 0,
 ) -> Any:
-    studies, total = service.list_studies(session, limit, offset)
+    with _http_errors():
+        studies, total = service.list_studies(session, limit, offset)
     return {"items": [views.study_summary(session, s) for s in studies], "total": total}
 
 
 @router.get("/api/studies/{study_id}", response_model=StudyPublic)
-def get_study(study_id: int, session: SessionDep, k: SignificanceK = 1.0) -> Any:
+def get_study(study_id: IdPath, session: SessionDep, k: SignificanceK = 1.0) -> Any:
     with _http_errors():
         return views.study_view(session, service.get_study(session, study_id), significance_k=k)
 
 
 @router.post("/api/studies/{study_id}/cancel", response_model=StudyPublic)
-def cancel_study(study_id: int, session: SessionDep, user: CurrentUser) -> Any:
+def cancel_study(study_id: IdPath, session: SessionDep, user: CurrentUser) -> Any:
     with _http_errors():
         study = service.cancel_study(session, study_id, user)
         return views.study_view(session, study)
 
 
 @router.post("/api/studies/{study_id}/variants", status_code=202, response_model=StudyPublic,
-             openapi_extra=SPEC_BODY, dependencies=[BodyLimit])  # fmt: skip
+             openapi_extra=SPEC_BODY, dependencies=[BodyLimit, SubmissionRate])  # fmt: skip
 async def extend_study(
-    study_id: int,
+    study_id: IdPath,
     request: Request,
     session: SessionDep,
     user: CurrentUser,
@@ -164,16 +168,20 @@ async def extend_study(
 ) -> Any:
     """More variants and/or speeds, as JSON or YAML: ``{variants, grid, speeds_kmh, confirm}``."""
     body = await _spec_body(request, VariantsExtension, settings.max_body_bytes, confirm)
-    return await run_in_threadpool(_extend, session, study_id, body, user, queue)
+    return await run_in_threadpool(_extend, session, study_id, body, user, queue, settings)
 
 
-def _extend(session: Session, study_id: int, body: VariantsExtension, user: str, queue: JobQueue) -> dict[str, Any]:
+def _extend(
+    session: Session, study_id: int, body: VariantsExtension, user: str, queue: JobQueue, settings: Settings
+) -> dict[str, Any]:
+    limits = service.StudyLimits.of(settings)
     with _http_errors():
-        return views.study_view(session, service.extend_study(session, study_id, body, user, queue=queue))
+        study = service.extend_study(session, study_id, body, user, queue=queue, limits=limits)
+        return views.study_view(session, study)
 
 
 @router.get("/api/studies/{study_id}/comparison.{fmt}")
-def export_comparison(study_id: int, fmt: str, session: SessionDep, k: SignificanceK = 1.0) -> Response:
+def export_comparison(study_id: IdPath, fmt: str, session: SessionDep, k: SignificanceK = 1.0) -> Response:
     if fmt not in ("csv", "json"):
         raise HTTPException(status_code=404, detail=f"comparison.{fmt}: use comparison.csv or comparison.json")
     with _http_errors():
@@ -254,14 +262,14 @@ def _store_measurement(session: Session, parsed: measurements.ImportRequest, use
 def list_measurements(
     session: SessionDep,
     limit: Annotated[int, Query(ge=1, le=500)] = 50,
-    offset: Annotated[int, Query(ge=0)] = 0,
+    offset: OffsetQuery = 0,
 ) -> Any:
     rows, total = measurements.list_measurements(session, limit, offset)
     return {"items": [measurements.public_measurement(r) for r in rows], "total": total}
 
 
 @router.get("/api/measurements/{measurement_id}", response_model=MeasurementPublic)
-def get_measurement(measurement_id: int, session: SessionDep, series: bool = False) -> Any:
+def get_measurement(measurement_id: IdPath, session: SessionDep, series: bool = False) -> Any:
     with _http_errors():
         return measurements.public_measurement(measurements.get_measurement(session, measurement_id), series)
 

@@ -8,13 +8,26 @@ mirrored by y -> -y).
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+import math
+from typing import Annotated, Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, FiniteFloat, model_validator
 
 PositiveFinite = Annotated[float, Field(gt=0, allow_inf_nan=False)]
 NonNegativeFinite = Annotated[float, Field(ge=0, allow_inf_nan=False)]
 Name = Annotated[str, Field(min_length=1, max_length=120, pattern=r"^[A-Za-z0-9][A-Za-z0-9_.\-]*$")]
+# Revisions and ids are INTEGER columns (32 bits on PostgreSQL): a larger number could never match a row and
+# must be refused as input, not reach the database driver (which raises on the overflow: a 500).
+MAX_DB_INT = 2**31 - 1
+RevisionNumber = Annotated[int, Field(ge=1, le=MAX_DB_INT)]
+
+
+def require_finite_values(values: dict[str, Any] | None, prefix: str) -> dict[str, Any] | None:
+    """``values`` unchanged, or ValueError naming the key of a NaN / infinity (free-form settings dicts)."""
+    for key, value in (values or {}).items():
+        if isinstance(value, float) and not math.isfinite(value):
+            raise ValueError(f"{prefix}.{key}: must be a finite number, got {value}")
+    return values
 
 
 class SpecModel(BaseModel):
@@ -32,9 +45,7 @@ class Provenance(SpecModel):
     @model_validator(mode="after")
     def _exactly_one_provenance(self) -> Provenance:
         if (self.source is None) == (self.estimate is None):
-            raise ValueError(
-                "give exactly one of 'source' (where it was measured) or 'estimate' (why guessed)"
-            )
+            raise ValueError("give exactly one of 'source' (where it was measured) or 'estimate' (why guessed)")
         return self
 
 
@@ -116,9 +127,7 @@ class ForceElement(SpecModel):
     j_at: Name | None = None
     stiffness: Name = Field(description="parameter giving the stiffness")
     damping: Name | None = Field(default=None, description="parameter giving the damping")
-    free_length: Name | None = Field(
-        default=None, description="parameter giving the free length or clearance"
-    )
+    free_length: Name | None = Field(default=None, description="parameter giving the free length or clearance")
 
 
 class ContactPair(SpecModel):

@@ -11,7 +11,7 @@ from typing import Annotated, Any, Literal
 
 from pydantic import Field, TypeAdapter, model_validator
 
-from telasto.library.specs.common import Hardpoint, Name, Quantity, SpecModel
+from telasto.library.specs.common import Hardpoint, Name, Quantity, RevisionNumber, SpecModel
 from telasto.library.specs.templates import AnyTemplate, TemplateBase, TemplateKind
 
 SpecType = Literal["template", "subsystem", "assembly", "material"]
@@ -29,7 +29,7 @@ class SubsystemSpec(SpecModel):
     type: Literal["subsystem"]
     template: TemplateKind
     based_on: Name = Field(description="name of the template spec this subsystem instantiates")
-    based_on_revision: int | None = Field(default=None, ge=1, description="pin a template revision")
+    based_on_revision: RevisionNumber | None = Field(default=None, description="pin a template revision")
     description: str = ""
     parameters: dict[Name, Quantity] = Field(default_factory=dict, description="parameter values")
     hardpoints: dict[Name, Hardpoint] = Field(default_factory=dict, description="hardpoint overrides, mm")
@@ -37,7 +37,7 @@ class SubsystemSpec(SpecModel):
 
 class SubsystemRef(SpecModel):
     name: Name
-    revision: int | None = Field(default=None, ge=1, description="pinned revision; latest when omitted")
+    revision: RevisionNumber | None = Field(default=None, description="pinned revision; latest when omitted")
 
 
 def _coerce_ref(value: Any) -> Any:

@@ -63,9 +63,7 @@ class TemplateBase(SpecModel):
     def _check_hardpoint_names(self) -> None:
         for name, point in self.hardpoints.items():
             if not name.startswith(("hpl_", "hps_")):
-                raise ValueError(
-                    f"hardpoints.{name}: a hardpoint name starts with hpl_ (left) or hps_ (single)"
-                )
+                raise ValueError(f"hardpoints.{name}: a hardpoint name starts with hpl_ (left) or hps_ (single)")
             if name.startswith("hpl_") and point.y_mm > 0:
                 raise ValueError(f"hardpoints.{name}.y_mm: a left (hpl_) point has y <= 0, got {point.y_mm}")
 

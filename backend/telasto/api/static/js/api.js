@@ -17,7 +17,22 @@ export class ApiError extends Error {
   }
 }
 
+// Team mode: the project the pages work in (names and new items), chosen in the top bar; none = "default".
+const PROJECT_KEY = "telasto.project";
+const UNSCOPED = /^\/api\/(auth|tokens|projects|health|terra)\b/;
+
+export function currentProject() {
+  try { return localStorage.getItem(PROJECT_KEY) || ""; } catch { return ""; }
+}
+
+function withProject(path) {
+  const project = currentProject();
+  if (!project || !path.startsWith("/api/") || UNSCOPED.test(path) || /[?&]project=/.test(path)) return path;
+  return `${path}${path.includes("?") ? "&" : "?"}project=${encodeURIComponent(project)}`;
+}
+
 export async function api(path, { method = "GET", body, headers = {}, raw = false } = {}) {
+  path = withProject(path);
   const init = { method, headers: { Accept: "application/json", ...headers } };
   if (body !== undefined) {
     if (typeof body === "string") init.body = body;
@@ -25,6 +40,10 @@ export async function api(path, { method = "GET", body, headers = {}, raw = fals
   }
   let response;
   try { response = await fetch(path, init); } catch (err) { throw new ApiError(0, "cannot reach the server"); }
+  if (response.status === 401 && !path.startsWith("/api/auth/")) {
+    // team mode and no (or a revoked) session: back to the log-in page, then here again
+    location.assign(`/login?next=${encodeURIComponent(location.pathname + location.search)}`);
+  }
   if (!response.ok) {
     let detail = response.statusText;
     try { detail = (await response.json()).detail ?? detail; } catch { /* not JSON */ }
@@ -81,3 +100,24 @@ export function metric(label, value, unit) {
   return el("div", { class: "metric" }, el("div", { class: "label" }, label),
     el("div", {}, el("span", { class: "value" }, value), el("span", { class: "unit" }, unit)));
 }
+
+// The account box of the top bar (team mode only): who is logged in, and a log-out.
+async function showAccount() {
+  const box = document.getElementById("account");
+  if (!box || document.body.dataset.page === "login") return;
+  let me;
+  try { me = await api("/api/auth/me"); } catch { return; }
+  if (!me.team_mode) return;
+  const logout = el("button", { class: "btn link", type: "button", onclick: async () => {
+    await api("/api/auth/logout", { method: "POST" }).catch(() => null);
+    location.assign("/login");
+  } }, "Log out");
+  const names = Object.keys(me.projects || {}).filter((name) => name !== "builtin");
+  const picker = el("select", { "aria-label": "Project", onchange: () => {
+    try { localStorage.setItem(PROJECT_KEY, picker.value); } catch { /* private mode */ }
+    location.reload();
+  } }, ...names.map((name) => el("option", { value: name, selected: name === (currentProject() || "default") },
+    `${name} (${me.projects[name]})`)));
+  box.replaceChildren(...(names.length ? [picker] : []), el("span", { class: "who", title: "logged in" }, me.name), logout);
+}
+if (typeof document !== "undefined") showAccount();

@@ -110,12 +110,16 @@ function editForm(item) {
 
 async function renderRevisions(body, item) {
   body.replaceChildren(el("p", { class: "hint" }, "Loading revisions…"));
-  let revisions;
+  let revisions, history;
   try {
     const page = await api(`/api/${state.kind}/${item.name}/revisions`);
-    revisions = (page.items || page).map((r) => r.revision).sort((a, b) => a - b);
+    const rows = (page.items || page).slice().sort((a, b) => a.revision - b.revision);
+    revisions = rows.map((r) => r.revision);
+    // the audit trail: who made each revision, and when
+    history = el("ol", { class: "history", "aria-label": "Revision history" }, ...rows.slice().reverse().map((r) =>
+      el("li", {}, `revision ${r.revision} · ${fmtTime(r.created_at)} · by ${r.created_by || "?"}`)));
   } catch (err) { body.replaceChildren(el("p", { class: "error" }, err.message)); return; }
-  if (revisions.length < 2) { body.replaceChildren(el("div", { class: "empty" }, "Only one revision so far — nothing to compare.")); return; }
+  if (revisions.length < 2) { body.replaceChildren(history, el("div", { class: "empty" }, "Only one revision so far — nothing to compare.")); return; }
   const options = (selected) => revisions.map((r) => el("option", { value: r, selected: r === selected }, `revision ${r}`));
   const from = el("select", { "aria-label": "From revision" }, ...options(revisions.at(-2)));
   const to = el("select", { "aria-label": "To revision" }, ...options(revisions.at(-1)));
@@ -130,7 +134,7 @@ async function renderRevisions(body, item) {
     } catch (err) { out.replaceChildren(el("p", { class: "error" }, err.message)); }
   };
   from.addEventListener("change", run); to.addEventListener("change", run);
-  body.replaceChildren(el("div", { class: "form-row" }, el("label", {}, "From", from), el("label", {}, "To", to),
+  body.replaceChildren(history, el("div", { class: "form-row" }, el("label", {}, "From", from), el("label", {}, "To", to),
     el("button", { type: "button", class: "btn small", onclick: () => select(item.name, Number(from.value)) }, "Open 'from'")), out);
   run();
 }

@@ -1,5 +1,5 @@
 // One run: live progress and plots from the job's event stream, summary, embedded 3D view, CSV download.
-import { api, el, fmt, badge, metric } from "./api.js";
+import { api, el, fmt, fmtTime, badge, metric } from "./api.js";
 import { FINAL_STATES, applyEvent, newRecord, parseCsv, thin, windowMean } from "./logic.js";
 import { lineChart } from "./plot.js";
 
@@ -103,7 +103,8 @@ async function refreshJob() {
     const s = job.settings || {};
     const speed = typeof s.speed_kmh === "number" ? `${s.speed_kmh} km/h` : "speed schedule";
     document.getElementById("run-meta").textContent =
-      `${job.assembly} revision ${job.revision ?? "latest"} · ${speed} · ${s.end_time_s ?? "?"} s · by ${job.submitted_by || "?"} · exudyn ${job.exudyn_version || "?"}`;
+      `${job.assembly} revision ${job.revision ?? "latest"} · ${speed} · ${s.end_time_s ?? "?"} s · submitted by ${job.submitted_by || "?"} ${fmtTime(job.created_at)}` +
+      (job.cancelled_by ? ` · cancelled by ${job.cancelled_by} ${fmtTime(job.cancelled_at)}` : "") + ` · exudyn ${job.exudyn_version || "?"}`;
     renderState();
   } catch (err) {
     document.getElementById("run-error").textContent = err.status === 404 ? `There is no run ${jobId}.` : err.message;

@@ -1,0 +1,73 @@
+"""Access for the HTML pages and the 3D-view relay: a log-in redirect, and "may this principal see X".
+
+Pages are shells that load their data from the API (which checks access itself); these checks make a page
+about a job, study or assembly the principal cannot read a plain 404, the same as one that does not exist.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+from urllib.parse import quote
+
+from fastapi import Depends, Header, HTTPException, Request
+from sqlalchemy import Engine
+from sqlalchemy.exc import SQLAlchemyError
+from starlette.requests import HTTPConnection
+
+from telasto.api.deps import USER_HEADER, EngineDep, SettingsDep, resolve_principal
+from telasto.auth import service as auth_service
+from telasto.auth.access import Principal, bind_scope
+from telasto.db.session import session_factory
+
+Kind = Literal["job", "study", "assembly"]
+
+
+def page_principal(
+    request: Request,
+    settings: SettingsDep,
+    engine: EngineDep,
+    user_label: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
+) -> Principal:
+    """The principal of a page request; without one (team mode) a redirect to the log-in page."""
+    principal = resolve_principal(request, settings, engine, user_label)
+    if principal is None:
+        target = quote(request.url.path, safe="/")
+        raise HTTPException(303, detail="log in first", headers={"Location": f"/login?next={target}"})
+    return principal
+
+
+PagePrincipal = Annotated[Principal, Depends(page_principal)]
+PageLogin = Depends(page_principal)
+
+
+def can_see(engine: Engine, principal: Principal, kind: Kind, key: str, project: str | None = None) -> bool | None:
+    """Whether the principal may read the job / study (by id) or assembly (by name, in ``project``).
+
+    None when the database cannot say (a page then shows its shell and the API answers for itself)."""
+    import telasto_jobs.interface as jobs
+
+    from telasto.library import service as library
+    from telasto.studies import service as studies
+
+    try:
+        with session_factory(engine)() as session:
+            bind_scope(session, auth_service.scope_for(session, principal, project))
+            if kind == "job":
+                jobs.get(session, int(key))
+            elif kind == "study":
+                studies.get_study(session, int(key))
+            else:
+                library.get_revision(session, "assemblies", key)
+    except SQLAlchemyError:
+        return None
+    except (jobs.JobError, studies.StudyError, library.LibraryError, ValueError):
+        return False
+    return True
+
+
+def connection_principal(connection: HTTPConnection, engine: Engine) -> Principal | None:
+    """The principal of a websocket (its cookie), for the viewer relay."""
+    from telasto.api.deps import get_app_settings
+
+    settings = get_app_settings(connection)
+    return resolve_principal(connection, settings, engine, connection.headers.get(USER_HEADER))

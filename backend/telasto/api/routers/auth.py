@@ -1,0 +1,142 @@
+"""Log-in and API tokens: ``/login`` (page), ``/api/auth/login|logout|me``, ``/api/tokens``.
+
+The browser log-in (user name + password, or a token) answers with an HttpOnly, SameSite=Strict session
+cookie that holds an API token (a password log-in makes a new one, labelled ``browser session``); the log-out
+revokes that token. Every other client sends ``Authorization: Bearer <token>``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterator
+from contextlib import contextmanager
+from typing import Annotated
+
+from fastapi import APIRouter, HTTPException, Path, Request, Response
+from fastapi.responses import HTMLResponse
+from sqlalchemy import select
+from sqlalchemy.orm import Session
+
+from telasto.api.deps import (
+    SESSION_COOKIE,
+    EngineDep,
+    PrincipalDep,
+    SessionDep,
+    SettingsDep,
+    auth_required,
+)
+from telasto.api.routers.pages import render_page
+from telasto.api.schemas_auth import LoginRequest, MePublic, TokenCreate, TokenCreated, TokenList, TokenPublic
+from telasto.auth import service
+from telasto.auth.access import Principal
+from telasto.db.models_auth import ApiToken, Project
+from telasto.db.session import session_factory
+
+router = APIRouter(tags=["auth"])
+public_router = APIRouter(tags=["auth"])  # reachable without a log-in
+
+BROWSER_LABEL = "browser session"
+SESSION_MAX_AGE_S = 7 * 24 * 3600
+TokenId = Annotated[int, Path(ge=1, le=2**31 - 1)]
+
+
+@contextmanager
+def auth_errors() -> Iterator[None]:
+    try:
+        yield
+    except service.AuthError as exc:
+        raise HTTPException(exc.status_code, detail=[{"path": exc.field, "msg": exc.message}]) from exc
+
+
+@public_router.get("/login", response_class=HTMLResponse, include_in_schema=False)
+def login_page() -> str:
+    return render_page("login")
+
+
+@public_router.post("/api/auth/login", response_model=MePublic)
+def login(body: LoginRequest, request: Request, engine: EngineDep) -> Response:
+    """Check the credentials and set the session cookie; 401 (the same answer for every wrong part)."""
+    with session_factory(engine)() as session:
+        principal, secret = _authenticate(session, body)
+        me = _me(session, principal, team_mode=True)
+    response = Response(me.model_dump_json(), media_type="application/json")
+    response.set_cookie(
+        SESSION_COOKIE, secret, max_age=SESSION_MAX_AGE_S, httponly=True, samesite="strict",
+        secure=request.url.scheme == "https", path="/",
+    )  # fmt: skip
+    return response
+
+
+def _authenticate(session: Session, body: LoginRequest) -> tuple[Principal, str]:
+    if body.token is not None:
+        principal = service.principal_for_token(session, body.token)
+        if principal is not None:
+            return principal, body.token
+    elif body.username is not None and body.password is not None:
+        user = service.check_password(session, body.username, body.password)
+        if user is not None:
+            _token, secret = service.create_token(session, user.name, BROWSER_LABEL)
+            return service.principal_of(session, user), secret
+    raise HTTPException(401, detail="login: unknown user, wrong password or invalid token")
+
+
+@public_router.post("/api/auth/logout", status_code=204)
+def logout(request: Request, engine: EngineDep) -> Response:
+    """Forget the session cookie; a token made by a password log-in is revoked with it."""
+    token = request.cookies.get(SESSION_COOKIE)
+    if token:
+        with session_factory(engine)() as session:
+            principal = service.principal_for_token(session, token)
+            row = session.get(ApiToken, principal.token_id) if principal and principal.token_id else None
+            if row is not None and row.label == BROWSER_LABEL:
+                service.revoke_token(session, row.id)
+    response = Response(status_code=204)
+    response.delete_cookie(SESSION_COOKIE, path="/")
+    return response
+
+
+@router.get("/api/auth/me", response_model=MePublic)
+def me(principal: PrincipalDep, session: SessionDep, request: Request, settings: SettingsDep) -> MePublic:
+    return _me(session, principal, auth_required(request, settings))
+
+
+def _me(session: Session, principal: Principal, team_mode: bool) -> MePublic:
+    names = {pid: name for pid, name in session.execute(select(Project.id, Project.name))}
+    roles = {names[pid]: role for pid, role in principal.roles.items() if pid in names}
+    if principal.everywhere:
+        roles = {name: "owner" for name in names.values()}
+    return MePublic(name=principal.name, team_mode=team_mode, projects=roles)
+
+
+def _token_public(token: ApiToken, user: str) -> TokenPublic:
+    return TokenPublic(id=token.id, label=token.label, user=user, created_at=token.created_at,
+                       revoked_at=token.revoked_at)  # fmt: skip
+
+
+def _own_user_id(principal: Principal) -> int:
+    if principal.user_id is None:
+        raise HTTPException(404, detail="tokens: embedded mode has no users or tokens (use team mode)")
+    return principal.user_id
+
+
+@router.get("/api/tokens", response_model=TokenList)
+def list_tokens(principal: PrincipalDep, session: SessionDep) -> TokenList:
+    """Your tokens (never their secrets)."""
+    rows = service.list_tokens(session, _own_user_id(principal))
+    return TokenList(items=[_token_public(t, u) for t, u in rows], total=len(rows))
+
+
+@router.post("/api/tokens", status_code=201, response_model=TokenCreated)
+def create_token(body: TokenCreate, principal: PrincipalDep, session: SessionDep) -> TokenCreated:
+    """A new token for yourself; its secret is in this answer only."""
+    _own_user_id(principal)
+    with auth_errors():
+        token, secret = service.create_token(session, principal.name, body.label)
+    return TokenCreated(**_token_public(token, principal.name).model_dump(), token=secret)
+
+
+@router.delete("/api/tokens/{token_id}", response_model=TokenPublic)
+def revoke_token(token_id: TokenId, principal: PrincipalDep, session: SessionDep) -> TokenPublic:
+    """Revoke one of your tokens; it is refused from the next request on."""
+    with auth_errors():
+        token = service.revoke_token(session, token_id, _own_user_id(principal))
+    return _token_public(token, principal.name)

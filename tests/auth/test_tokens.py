@@ -1,0 +1,129 @@
+"""Tokens and log-in: hashed at rest, revocation effective at the very next request, the browser session,
+embedded mode without a log-in, and a non-loopback address that never gets the embedded free pass."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pytest
+from fastapi.testclient import TestClient
+from sqlalchemy import Engine, select
+from telasto.api.app import create_app
+from telasto.api.deps import SESSION_COOKIE, get_engine
+from telasto.auth import service
+from telasto.cli import main as cli_main
+from telasto.db.models_auth import ApiToken
+
+from .world import World
+
+
+def test_tokens_are_stored_only_as_hashes(world: World) -> None:
+    with world.session() as session:
+        stored = set(session.scalars(select(ApiToken.token_hash)))
+    assert not stored & set(world.tokens.values())
+    assert all(len(value) == 64 for value in stored)
+
+
+def test_revoking_a_token_through_the_api_takes_effect_at_once(world: World) -> None:
+    member = world.client("member")
+    created = member.post("/api/tokens", json={"label": "laptop"})
+    assert created.status_code == 201
+    spare = TestClient(world.app, headers={"Authorization": f"Bearer {created.json()['token']}"})
+    assert spare.get("/api/jobs", params={"project": "p1"}).status_code == 200
+    assert member.delete(f"/api/tokens/{created.json()['id']}").json()["revoked_at"] is not None
+    assert spare.get("/api/jobs", params={"project": "p1"}).status_code == 401
+    stream = spare.get(f"/api/jobs/{world.job_id}/events")
+    assert stream.status_code == 401
+    listed = {t["id"]: t for t in member.get("/api/tokens").json()["items"]}
+    assert listed[created.json()["id"]]["revoked_at"] is not None and "token" not in listed[created.json()["id"]]
+
+
+def test_a_user_cannot_revoke_someone_elses_token(world: World) -> None:
+    theirs = world.own_token_id("owner")
+    assert world.client("member").delete(f"/api/tokens/{theirs}").status_code == 404
+
+
+def test_revoking_with_the_cli_takes_effect_at_once(
+    seeded_sqlite_engine: Engine, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from telasto.config import get_settings
+
+    from .world import build_world
+
+    world = build_world(seeded_sqlite_engine, tmp_path)
+    monkeypatch.setenv("TELASTO_DATABASE_URL", seeded_sqlite_engine.url.render_as_string(hide_password=False))
+    get_settings.cache_clear()
+    try:
+        assert cli_main(["tokens", "create", "mia", "--label", "cli"]) == 0
+        secret = capsys.readouterr().out.strip().splitlines()[-1]
+        client = TestClient(world.app, headers={"Authorization": f"Bearer {secret}"})
+        assert client.get("/api/auth/me").json()["name"] == "mia"
+        with world.session() as session:
+            token_id = max(t.id for t, _ in service.list_tokens(session))
+        assert cli_main(["tokens", "revoke", str(token_id)]) == 0
+        assert client.get("/api/auth/me").status_code == 401
+        assert cli_main(["tokens", "revoke", "99999"]) == 2  # a CLI error, not a traceback
+    finally:
+        get_settings.cache_clear()
+
+
+def test_browser_login_sets_an_httponly_cookie_and_logout_revokes_it(world: World) -> None:
+    browser = TestClient(world.app, follow_redirects=False)
+    assert browser.get("/").status_code == 303
+    assert browser.post("/api/auth/login", json={"username": "mia", "password": "wrong one"}).status_code == 401
+    answer = browser.post("/api/auth/login", json={"username": "mia", "password": "correct horse"})
+    assert answer.status_code == 200 and answer.json()["projects"] == {"p1": "member"}
+    cookie = answer.headers["set-cookie"]
+    assert SESSION_COOKIE in cookie and "HttpOnly" in cookie and "samesite=strict" in cookie.lower()
+    assert browser.get("/").status_code == 200
+    assert browser.get("/api/jobs", params={"project": "p1"}).status_code == 200
+    session_token = browser.cookies[SESSION_COOKIE]
+    assert browser.post("/api/auth/logout").status_code == 204
+    again = TestClient(world.app, cookies={SESSION_COOKIE: session_token}, follow_redirects=False)
+    assert again.get("/api/auth/me").status_code == 401  # the session's token was revoked, not just forgotten
+
+
+def test_login_with_a_token_and_with_a_revoked_one(world: World) -> None:
+    browser = TestClient(world.app)
+    assert browser.post("/api/auth/login", json={"token": world.tokens["revoked"]}).status_code == 401
+    assert browser.post("/api/auth/login", json={"token": world.tokens["viewer"]}).json()["name"] == "vic"
+    assert browser.get("/api/auth/me").json()["projects"] == {"p1": "viewer"}
+
+
+def test_embedded_mode_needs_no_login_and_names_the_local_user(seeded_engine: Engine) -> None:
+    app = create_app()
+    app.dependency_overrides[get_engine] = lambda: seeded_engine
+    client = TestClient(app)
+    assert client.get("/api/auth/me").json()["name"] == "local"
+    assert client.get("/api/auth/me").json()["team_mode"] is False
+    assert client.get("/api/materials").status_code == 200
+
+
+def test_an_embedded_server_reached_on_a_network_address_asks_for_a_login(seeded_engine: Engine) -> None:
+    """A mistaken non-loopback bind (``telasto serve --host 0.0.0.0``) must not open the workbench."""
+    app = create_app()
+    app.dependency_overrides[get_engine] = lambda: seeded_engine
+    remote = TestClient(app, base_url="http://192.0.2.10", follow_redirects=False)
+    assert remote.get("/api/materials").status_code == 401
+    assert remote.get("/").status_code == 303
+    assert remote.get("/api/health").status_code == 200
+    assert TestClient(app, base_url="http://127.0.0.1").get("/api/materials").status_code == 200
+
+
+def test_an_open_event_stream_ends_when_its_token_is_revoked(world: World) -> None:
+    """A live SSE stream re-checks its token at every poll: revoking it ends the stream within a poll."""
+    import time
+
+    job_id = world.new_job()  # stays queued: without the revocation its stream would never end
+    with world.session() as session:
+        token, secret = service.create_token(session, "mia", "stream")
+    client = TestClient(world.app, headers={"Authorization": f"Bearer {secret}"})
+    with client.stream("GET", f"/api/jobs/{job_id}/events") as response:
+        assert response.status_code == 200
+        lines = response.iter_lines()
+        assert next(line for line in lines if line.startswith("data: "))
+        with world.session() as session:
+            service.revoke_token(session, token.id)
+        started = time.monotonic()
+        rest = list(lines)  # returns once the server ends the stream
+    assert time.monotonic() - started < 5.0 and not [line for line in rest if line.startswith("data: ")]
