@@ -136,3 +136,19 @@ def test_identity_from_the_websocket_headers() -> None:
     assert cookie.token == "xyz" and cookie.headers() == {"Authorization": "Bearer xyz", "X-Telasto-User": "ann"}
     assert identity_from_headers({"Authorization": "Bearer " + "a" * 500}).token is None
     assert identity_from_headers({"Authorization": "Basic dTpw"}).headers() == {}
+
+
+def test_an_assembly_of_a_project_opens_in_that_project_only(stack: Stack) -> None:
+    """``/viewer/assembly/<name>/?project=p1`` (the library page's "Open 3D"): resolved in p1, for p1's viewer."""
+    name = "p1-assemblies"
+    ws, session = _session_of(stack, stack.relay_url(f"assembly/{name}?project=p1"), _cookie(stack, "viewer"))
+    try:
+        assert session.header.startswith(f"**{name}**"), session.header
+        assert session.rig is not None and session.source.project == "p1"
+    finally:
+        ws.close()
+    for url, role in ((f"assembly/{name}", "viewer"), (f"assembly/{name}?project=p1", "outsider")):
+        with pytest.raises(InvalidStatus) as refused:  # not in the default project / not a member of p1
+            connect(stack.relay_url(url), subprotocols=[PROTOCOL],  # type: ignore[list-item]
+                    additional_headers=_cookie(stack, role), open_timeout=20)  # fmt: skip
+        assert refused.value.response.status_code == 403

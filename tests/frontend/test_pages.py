@@ -72,4 +72,8 @@ def test_viewer_relay_reports_a_missing_viewer(client: TestClient, monkeypatch: 
     redirect = client.get("/viewer/assembly/thesis_sled/2/", follow_redirects=False)
     assert redirect.status_code == 307
     assert redirect.headers["location"] == "/viewer/?websocket=ws://testserver/viewer/assembly/thesis_sled/2"
+    in_project = client.get("/viewer/assembly/thesis_sled/2/?project=default", follow_redirects=False)
+    assert in_project.headers["location"].endswith("/viewer/assembly/thesis_sled/2%3Fproject%3Ddefault")
+    hostile = client.get("/viewer/assembly/thesis_sled/2/?project=../x", follow_redirects=False)
+    assert hostile.headers["location"].endswith("/viewer/assembly/thesis_sled/2")  # not a name: dropped
     assert client.get("/viewer/?assembly=../x", follow_redirects=False).status_code == 503  # not a selection

@@ -100,6 +100,8 @@ def test_live_summary_from_samples_and_from_the_job() -> None:
         ("/", Selection()),
         ("/job/..%2f", Selection()),
         ("/assembly/x/notanumber", Selection()),
+        ("/viewer/assembly/x?project=p1", Selection("assembly", "x", None, "p1")),
+        ("/assembly/x/2?project=..%2Fetc", Selection("assembly", "x", 2, None)),
     ],
 )
 def test_parse_selection(path: str, expected: Selection) -> None:

@@ -24,6 +24,7 @@ class Selection:
     kind: Literal["job", "assembly", "none"] = "none"
     name: str = ""
     revision: int | None = None
+    project: str | None = None  # where an assembly's name resolves (``?project=``); None: the default
 
 
 def parse_selection(request_path: str) -> Selection:
@@ -44,7 +45,9 @@ def parse_selection(request_path: str) -> Selection:
         return Selection()
     if not NAME.match(name) or (revision is not None and not revision.isdigit()):
         return Selection()
-    return Selection(kind, name, int(revision) if revision else None)  # type: ignore[arg-type]
+    project = query.get("project")
+    project = project if project and NAME.match(project) else None
+    return Selection(kind, name, int(revision) if revision else None, project)  # type: ignore[arg-type]
 
 
 def client_request_path(server: viser.ViserServer, client_id: int) -> str:

@@ -54,7 +54,7 @@ class ClientSession:
             if selection.kind == "job":
                 self.open_job(selection.name)
             elif selection.kind == "assembly":
-                self.open_assembly(selection.name, selection.revision)
+                self.open_assembly(selection.name, selection.revision, selection.project)
             else:
                 self._header.content = "**telasto** · choose what to show"
                 self._add_chooser()
@@ -74,7 +74,8 @@ class ClientSession:
         show.on_click(lambda _: self.open(Selection("assembly", str(assembly.value))))
         play.on_click(lambda _: self.open(Selection("job", str(run.value).split(" · ", 1)[0])))
 
-    def open_assembly(self, name: str, revision: int | None) -> None:
+    def open_assembly(self, name: str, revision: int | None, project: str | None = None) -> None:
+        self.source.project = project  # the design panel reads, saves and runs in the same project
         rig = self.source.rig(name, revision)
         self._header.content = f"**{name}**" + (f" · revision {revision}" if revision else " · latest")
         self.show_rig(rig, self._arms_of(name, revision))

@@ -56,6 +56,7 @@ class ApiSource:
         identity: ClientIdentity | None = None,
     ) -> None:
         self.identity = identity or ClientIdentity()
+        self.project: str | None = None  # the project design calls work in (``?project=``); None: the default
         self._client = httpx.Client(
             base_url=base_url, timeout=timeout_s, transport=transport, headers=self.identity.headers()
         )
@@ -72,13 +73,13 @@ class ApiSource:
 
     def rig(self, assembly: str, revision: int | None = None, project: str | None = None) -> Type1Rig:
         path = f"/api/assemblies/{assembly}/rig"
-        return Type1Rig.model_validate(self._get(path, revision=revision, project=project))
+        return Type1Rig.model_validate(self._get(path, revision=revision, project=project or self.project))
 
     def item(
         self, kind: str, name: str, revision: int | None = None, project: str | None = None
     ) -> dict[str, Any]:
         path = f"/api/{kind}/{name}" if revision is None else f"/api/{kind}/{name}/revisions/{revision}"
-        return dict(self._get(path, project=project))
+        return dict(self._get(path, project=project or self.project))
 
     def project_name(self, project_id: Any) -> str | None:
         """The name of the job project ``project_id``, for ``?project=`` (None: the default one, or not found).
@@ -95,7 +96,8 @@ class ApiSource:
         return None
 
     def names(self, kind: str, limit: int = 200) -> list[str]:
-        return [str(item["name"]) for item in self._get(f"/api/{kind}", limit=limit).get("items", [])]
+        items = self._get(f"/api/{kind}", limit=limit, project=self.project).get("items", [])
+        return [str(item["name"]) for item in items]
 
     def job(self, job_id: str) -> dict[str, Any]:
         return dict(self._get(f"/api/jobs/{job_id}"))
@@ -106,17 +108,20 @@ class ApiSource:
     def put_item(self, kind: str, name: str, base_revision: int, spec: dict[str, Any]) -> dict[str, Any]:
         body = {"base_revision": base_revision, "spec": spec}
         try:
-            response = self._client.put(f"/api/{kind}/{name}", json=body)
+            response = self._client.put(f"/api/{kind}/{name}", json=body, params=self._project_params())
         except httpx.HTTPError as exc:
             raise SourceError(f"cannot reach the API ({exc.__class__.__name__})") from exc
         return dict(_json_or_raise(response))
 
     def submit_job(self, body: dict[str, Any]) -> dict[str, Any]:
         try:
-            response = self._client.post("/api/jobs", json=body)
+            response = self._client.post("/api/jobs", json=body, params=self._project_params())
         except httpx.HTTPError as exc:
             raise SourceError(f"cannot reach the API ({exc.__class__.__name__})") from exc
         return dict(_json_or_raise(response))
+
+    def _project_params(self) -> dict[str, str]:
+        return {"project": self.project} if self.project else {}
 
     def events(self, job_id: str, after: int = 0) -> Iterator[dict[str, Any]]:
         """The job's events after ``after``; ends when the server closes the stream (final state)."""

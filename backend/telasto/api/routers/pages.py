@@ -164,11 +164,13 @@ async def viewer_http(path: str, request: Request, principal: PagePrincipal, eng
     (``?websocket=ws://<this host>/viewer/job/<id>``), which the client opens and the relay passes on.
     """
     selection = _selection_path(path, request)
-    if selection and _selection_visible(engine, principal, selection) is False:
+    project = _selection_project(request.query_params.get("project"))
+    if selection and _selection_visible(engine, principal, selection, project) is False:
         return not_found_page("There is nothing to view at this address.", "/runs", "all runs")
     if selection:
         scheme = "wss" if request.url.scheme == "https" else "ws"
         socket_url = f"{scheme}://{request.headers.get('host', request.url.netloc)}/viewer/{selection}"
+        socket_url += f"?project={project}" if project else ""
         return RedirectResponse(f"/viewer/?websocket={quote(socket_url, safe=':/')}")
     asset = path if "." in path.rsplit("/", 1)[-1] else ""
     host, port = viewer_address(request.app)
@@ -196,14 +198,20 @@ def _selection_path(path: str, request: Request) -> str:
     return ""
 
 
-def _selection_visible(engine: Any, principal: Any, selection: str) -> bool | None:
-    """Whether the principal may read the job or assembly a viewer selection names (``job/7``, ``assembly/x``)."""
+def _selection_project(value: str | None) -> str | None:
+    """The ``?project=`` of a viewer address, if it is a plain name (anything else is ignored)."""
+    return value if value and SAFE_SEGMENT.match(value) else None
+
+
+def _selection_visible(engine: Any, principal: Any, selection: str, project: str | None = None) -> bool | None:
+    """Whether the principal may read the job or assembly a viewer selection names (``job/7``, ``assembly/x``,
+    an assembly's name resolved in ``project``)."""
     kind, _, rest = selection.partition("/")
     key = rest.split("/", 1)[0]
     if kind == "job":
         return can_see(engine, principal, "job", key)
     if kind == "assembly":
-        return can_see(engine, principal, "assembly", key)
+        return can_see(engine, principal, "assembly", key, project)
     return True
 
 
@@ -224,11 +232,12 @@ async def viewer_socket(websocket: WebSocket, path: str) -> None:
     engine = engine_of(websocket.app, getattr(websocket.app.state, "settings", None) or get_settings())
     principal = connection_principal(websocket, engine)
     selection = "/".join(p for p in path.split("/") if p)
-    if principal is None or (selection and _selection_visible(engine, principal, selection) is False):
+    project = _selection_project(websocket.query_params.get("project"))
+    if principal is None or (selection and _selection_visible(engine, principal, selection, project) is False):
         await websocket.close(code=1008, reason="not found or not logged in")
         return
     host, port = viewer_address(websocket.app)
-    upstream_url = f"ws://{host}:{port}/{path}"
+    upstream_url = f"ws://{host}:{port}/{path}" + (f"?project={project}" if project else "")
     try:
         upstream = await websockets.connect(
             upstream_url, subprotocols=[protocol] if protocol else None,  # type: ignore[list-item]

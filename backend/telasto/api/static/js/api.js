@@ -25,7 +25,7 @@ export function currentProject() {
   try { return localStorage.getItem(PROJECT_KEY) || ""; } catch { return ""; }
 }
 
-function withProject(path) {
+export function withProject(path) {
   const project = currentProject();
   if (!project || !path.startsWith("/api/") || UNSCOPED.test(path) || /[?&]project=/.test(path)) return path;
   return `${path}${path.includes("?") ? "&" : "?"}project=${encodeURIComponent(project)}`;

@@ -1,5 +1,5 @@
 // The design library page: browse by kind, view a spec, edit it as a new revision, diff revisions, import, export.
-import { api, el, toast, fmtTime, ApiError } from "./api.js";
+import { api, el, toast, fmtTime, ApiError, currentProject, withProject } from "./api.js";
 import { describeChanges, jobBody } from "./logic.js";
 
 const state = { kind: "assemblies", items: [], selected: null, query: "" };
@@ -60,15 +60,21 @@ function renderDetail() {
 
 function headActions(item) {
   const actions = [
-    el("a", { class: "btn small", href: `/api/${state.kind}/${item.name}/export?format=yaml`, download: `${item.name}.yaml` }, "Export YAML"),
-    el("a", { class: "btn small", href: `/api/${state.kind}/${item.name}/export?format=json`, download: `${item.name}.json` }, "Export JSON"),
+    el("a", { class: "btn small", href: withProject(`/api/${state.kind}/${item.name}/export?format=yaml`), download: `${item.name}.yaml` }, "Export YAML"),
+    el("a", { class: "btn small", href: withProject(`/api/${state.kind}/${item.name}/export?format=json`), download: `${item.name}.json` }, "Export JSON"),
   ];
   if (state.kind === "assemblies") {
     actions.unshift(
-      el("a", { class: "btn small", href: `/viewer/assembly/${item.name}/`, target: "_blank", rel: "noopener" }, "Open 3D"),
+      el("a", { class: "btn small", href: viewerHref(item.name), target: "_blank", rel: "noopener" }, "Open 3D"),
       el("button", { class: "btn small primary", type: "button", onclick: () => startRun(item.name) }, "Run 25 km/h"));
   }
   return actions;
+}
+
+// The 3D view of an assembly, in the project the page works in (names resolve there first).
+function viewerHref(name) {
+  const project = currentProject();
+  return `/viewer/assembly/${encodeURIComponent(name)}/` + (project ? `?project=${encodeURIComponent(project)}` : "");
 }
 
 async function startRun(assembly) {
