@@ -15,5 +15,5 @@ specs:
     impact:
       stiffness_n_per_m: {value: 1.0e7, estimate: "same contact stiffness as steel-clip-on-uhmwpe"}
       exponent: {value: 1.5, estimate: "Hertzian exponent"}
-      max_damping_ns_per_m: {value: 1000.0, estimate: "same as steel-clip-on-uhmwpe"}
+      max_damping_ns_per_m: {value: 100.0, estimate: "same as steel-clip-on-uhmwpe (restitution ~0.55)"}
       penetration_depth_mm: {value: 0.5, estimate: "same as steel-clip-on-uhmwpe"}

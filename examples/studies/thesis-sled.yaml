@@ -49,5 +49,5 @@ library:
     impact:
       stiffness_n_per_m: {value: 1.0e7, estimate: "as steel-clip-on-uhmwpe: the slider's stiffness hardly changes with the filler"}
       exponent: {value: 1.5, estimate: "as steel-clip-on-uhmwpe"}
-      max_damping_ns_per_m: {value: 1000.0, estimate: "as steel-clip-on-uhmwpe"}
+      max_damping_ns_per_m: {value: 100.0, estimate: "as steel-clip-on-uhmwpe (restitution ~0.55); the 1000 Ns/m copied here before was the plain slider's old, 1.9x critical value"}
       penetration_depth_mm: {value: 0.5, estimate: "as steel-clip-on-uhmwpe"}
