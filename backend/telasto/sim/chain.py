@@ -13,7 +13,7 @@ telasto (x, z) -> Exudyn (X, Y); angles about +Z.
 - ``linear``: Exudyn's RigidBodySpringDamper in the joint frame with separate longitudinal (tangent slope at the
   target tension), shear and bending stiffness.
 - ``polynomial``: the same connector with the compiled Table 1 polynomial (``connection.py``); the reference,
-  about twice as costly as ``isotropic``.
+  about 1.4x the cost of ``isotropic`` (docs/validation.md).
 """
 
 from __future__ import annotations
