@@ -177,14 +177,3 @@ def check_submission_rate(request: Request, settings: SettingsDep, principal: Pr
 
 
 SubmissionRate = Depends(check_submission_rate)
-
-
-def check_body_size(request: Request, settings: SettingsDep) -> None:
-    """413 when the declared body is larger than ``settings.max_body_bytes``."""
-    declared = request.headers.get("content-length")
-    if declared is not None and declared.isdigit() and int(declared) > settings.max_body_bytes:
-        limit = settings.max_body_bytes
-        raise HTTPException(413, detail=f"body: {declared} bytes is more than the {limit} allowed")
-
-
-BodyLimit = Depends(check_body_size)

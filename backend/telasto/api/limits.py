@@ -1,7 +1,7 @@
 """Request limits for every route (ASGI middlewares): body size, and only text a database can store.
 
-``telasto.api.deps.check_body_size`` trusts a declared ``Content-Length`` and runs only where a route asks for
-it; a chunked body (no ``Content-Length``) passes it. ``BodySizeLimit`` sits in front of every HTTP route: a
+``BodySizeLimit`` sits in front of every HTTP route (it replaced a per-route dependency that trusted a declared
+``Content-Length``, so a chunked body passed it): a
 declared length above the limit is refused before the app runs, and a body of unknown length is counted as
 it arrives and refused with 413 at the first byte past the limit, so no route ever holds more than
 ``Settings.max_body_bytes`` of a request in memory.

@@ -13,7 +13,7 @@ from typing import Annotated, Any, Literal
 from fastapi import APIRouter, Body, HTTPException, Query, Request, Response
 from pydantic import ValidationError
 
-from telasto.api.deps import BodyLimit, CurrentUser, SessionDep, SettingsDep
+from telasto.api.deps import CurrentUser, SessionDep, SettingsDep
 from telasto.api.schemas_common import MAX_DB_INT, OffsetQuery, RevisionPath, RevisionQuery
 from telasto.api.schemas_library import (
     Change,
@@ -82,7 +82,7 @@ def _add_collection_routes(router: APIRouter, kind: str) -> None:
             page = service.list_latest(session, kind, limit=limit, offset=offset, q=q, template=template)
         return SpecPage(items=[public(row) for row in page.items], total=page.total)
 
-    @router.post("", status_code=201, response_model=SpecPublic, dependencies=[BodyLimit])
+    @router.post("", status_code=201, response_model=SpecPublic)
     def create_item(
         session: SessionDep, user: CurrentUser, spec: Annotated[dict[str, Any], Body()]
     ) -> SpecPublic:
@@ -96,7 +96,7 @@ def _add_item_routes(router: APIRouter, kind: str) -> None:
         with library_errors():
             return public(service.get_revision(session, kind, name))
 
-    @router.put("/{name}", response_model=SpecPublic, dependencies=[BodyLimit])
+    @router.put("/{name}", response_model=SpecPublic)
     def update_item(session: SessionDep, user: CurrentUser, name: str, body: SpecUpdate) -> SpecPublic:
         with library_errors():
             return public(service.update(session, kind, name, body.base_revision, body.spec, user))
@@ -151,7 +151,7 @@ def _add_revision_routes(router: APIRouter, kind: str) -> None:
 def add_import_route(router: APIRouter) -> None:
     """``POST /api/import``: one spec, a list or a bundle, as JSON or YAML text."""
 
-    @router.post("/api/import", response_model=ImportResult, tags=["import"], dependencies=[BodyLimit])
+    @router.post("/api/import", response_model=ImportResult, tags=["import"])
     async def import_specs(
         request: Request, session: SessionDep, user: CurrentUser, settings: SettingsDep
     ) -> Any:

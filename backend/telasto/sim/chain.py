@@ -19,7 +19,6 @@ telasto (x, z) -> Exudyn (X, Y); angles about +Z.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field
 from typing import Any
 
 import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
@@ -64,33 +63,31 @@ def isotropic_stiffness_n_per_m(law: ConnectionLaw, tension_n: float) -> float:
     return tension_n / stretch
 
 
+def isotropic_joint_stiffness_n_per_m(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> float:
+    """The ``isotropic`` joint's one stiffness (N/m): the secant at the run's operating tension."""
+    return isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+
+
 def longitudinal_stiffness_n_per_m(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> float | None:
     """The joint's constant longitudinal stiffness of the linear formulations (N/m); None for the polynomial."""
     if settings.connection_law == "isotropic":
-        return isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+        return isotropic_joint_stiffness_n_per_m(rig, settings, law)
     if settings.connection_law == "linear":
         return float(linear_matrices(law, rig.tensioner.target_tension_n)[0][0, 0])
     return None
 
 
-@dataclass
-class Chain:
-    """What the connection builder made: the isotropic joint springs (in loop order) or the compiled law."""
-
-    joint_springs: list[Any] = field(default_factory=list)
-    force_law: Any = None  # must stay alive while the system runs (polynomial)
-
-
 def add_connections(
     mbs: Any, rig: Type1Rig, settings: SimSettings, law: ConnectionLaw, markers: list[tuple[Any, Any]]
-) -> Chain:
+) -> Any:
     """Add the closed loop of connections in the formulation ``settings.connection_law``.
 
-    ``markers`` are (front, rear) rigid-body markers of the segments in loop order.
+    ``markers`` are (front, rear) rigid-body markers of the segments in loop order. Returns what must stay alive
+    while the system runs (the compiled force law of ``polynomial``), else None.
     """
     if settings.connection_law == "isotropic":
-        k = isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
-        return Chain(joint_springs=_add_isotropic(mbs, law, k, markers))
+        _add_isotropic(mbs, law, isotropic_joint_stiffness_n_per_m(rig, settings, law), markers)
+        return None
     if settings.connection_law == "linear":
         stiffness, damping = linear_matrices(law, rig.tensioner.target_tension_n)
         force_law: Any = 0
@@ -107,10 +104,10 @@ def add_connections(
                 springForceTorqueUserFunction=force_law,
             )
         )
-    return Chain(force_law=force_law if settings.connection_law == "polynomial" else None)
+    return force_law if settings.connection_law == "polynomial" else None
 
 
-def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list[tuple[Any, Any]]) -> list[Any]:
+def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list[tuple[Any, Any]]) -> None:
     """Joint springs on position markers plus bending springs on the angle coordinates (zero when straight).
 
     The angle coordinate of a 2D rigid node is its rotation from the reference pose, so the bending spring's
@@ -118,18 +115,15 @@ def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list
     """
     damping = min(law.longitudinal_damping_ns_per_m, law.shear_damping_ns_per_m)
     n = len(markers)
-    springs = []
     for k in range(n):
         rear, front = mbs.GetMarker(markers[k][1]), mbs.GetMarker(markers[(k + 1) % n][0])
         ends = [
             mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=m["bodyNumber"], localPosition=list(m["localPosition"])))
             for m in (rear, front)
         ]
-        springs.append(
-            mbs.AddObject(
-                eii.ObjectConnectorCartesianSpringDamper(
-                    markerNumbers=ends, stiffness=[stiffness, stiffness, 0.0], damping=[damping, damping, 0.0]
-                )
+        mbs.AddObject(
+            eii.ObjectConnectorCartesianSpringDamper(
+                markerNumbers=ends, stiffness=[stiffness, stiffness, 0.0], damping=[damping, damping, 0.0]
             )
         )
         nodes = [mbs.GetObject(m["bodyNumber"])["nodeNumber"] for m in (rear, front)]
@@ -143,5 +137,3 @@ def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list
                 offset=-kink,
             )
         )
-    return springs
-

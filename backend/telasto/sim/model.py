@@ -21,13 +21,7 @@ import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use
 import numpy as np
 
 from telasto.sim import contacts as ct
-from telasto.sim.chain import (
-    Chain,
-    add_connections,
-    isotropic_stiffness_n_per_m,
-    longitudinal_stiffness_n_per_m,
-    operating_tension_n,
-)
+from telasto.sim.chain import add_connections, isotropic_joint_stiffness_n_per_m, longitudinal_stiffness_n_per_m
 from telasto.sim.connection import ConnectionLaw, scaled_law
 from telasto.sim.rig import Type1Rig
 from telasto.sim.settings import SimSettings
@@ -64,7 +58,6 @@ class BuiltModel:
     notes: list[str] = field(default_factory=list)
     keep_alive: list[Any] = field(default_factory=list)
     longitudinal_stiffness_n_per_m: float | None = None  # the linear formulations' joint stiffness
-    chain: Chain | None = None
 
     def connection_force_n(self, stretch_m: np.ndarray) -> np.ndarray:
         """Longitudinal force (N) of connections at ``stretch_m`` (m) in the formulation the model uses."""
@@ -81,7 +74,7 @@ def chain_stiffness_n_per_m(rig: Type1Rig, settings: SimSettings, law: Connectio
     span tensions peak above the static value) and the shear stiffness.
     """
     if settings.connection_law == "isotropic":  # one constant stiffness: no stiffening to allow for
-        k = isotropic_stiffness_n_per_m(law, operating_tension_n(rig, settings))
+        k = isotropic_joint_stiffness_n_per_m(rig, settings, law)
         return k, k
     tension = max(OPERATING_TENSION_FACTOR * rig.tensioner.target_tension_n, 1500.0)
     stretch = static_stretch_m(law.longitudinal_poly_n, tension)
@@ -182,7 +175,7 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     law, notes = effective_law(rig, settings)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
     segments, seg_markers, reference = _add_segments(mbs, rig, wrap)
-    chain = add_connections(mbs, rig, settings, law, seg_markers)
+    force_law = add_connections(mbs, rig, settings, law, seg_markers)
     holders, holder_markers, bearings = _add_holders(mbs, rig, wrap, ground)
     torque_load = _coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
     # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
@@ -207,9 +200,8 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         general_contact=gc,
         segment_reference=reference,
         notes=notes,
-        keep_alive=[chain],
+        keep_alive=[force_law],
         longitudinal_stiffness_n_per_m=longitudinal_stiffness_n_per_m(rig, settings, law),
-        chain=chain,
     )
 
 

@@ -141,17 +141,13 @@ class Recorder:
             0.5 * tr.segment_mass_kg * np.sum(vel[:, :2] ** 2) + 0.5 * tr.segment_inertia_kgm2 * np.sum(vel[:, 2] ** 2)
         )
 
-    def _stretches(self, poses: np.ndarray, axis: np.ndarray) -> np.ndarray:
-        """Stretch (m) of every connection k (segment k -> k + 1) along segment k's axis."""
+    def _tensions(self, poses: np.ndarray, axis: np.ndarray) -> dict[str, float]:
+        """Longitudinal force (N) of the connection nearest each named point; connection k joins segment k's
+        rear joint to segment k + 1's front joint, its stretch measured along segment k's axis."""
         half = 0.5 * self.built.rig.track.pitch_m
         rear = poses[:, :2] + half * axis
         front_next = (poses[:, :2] - half * axis)[self._next]
-        return np.asarray(np.einsum("ij,ij->i", front_next - rear, axis))
-
-    def _tensions(self, poses: np.ndarray, axis: np.ndarray) -> dict[str, float]:
-        """Longitudinal connection force (N) at the connection nearest each named point."""
-        rear = poses[:, :2] + (0.5 * self.built.rig.track.pitch_m) * axis
-        stretch = self._stretches(poses, axis)
+        stretch = np.einsum("ij,ij->i", front_next - rear, axis)
         out = {}
         for name, point in self._points.items():
             k = int(np.argmin(np.sum((rear - point) ** 2, axis=1)))

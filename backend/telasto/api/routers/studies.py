@@ -20,7 +20,7 @@ from sqlalchemy.orm import Session
 from telasto_jobs.errors import JobError
 from telasto_jobs.queue import JobQueue, make_queue
 
-from telasto.api.deps import BodyLimit, CurrentUser, SessionDep, SettingsDep, SubmissionRate
+from telasto.api.deps import CurrentUser, SessionDep, SettingsDep, SubmissionRate
 from telasto.api.schemas_common import IdPath, OffsetQuery
 from telasto.api.schemas_studies import (
     MeasurementList,
@@ -97,7 +97,7 @@ def _http_errors() -> Iterator[None]:
 
 
 @router.post("/api/studies", status_code=201, response_model=StudyPublic, openapi_extra=SPEC_BODY,
-             dependencies=[BodyLimit, SubmissionRate])  # fmt: skip
+             dependencies=[SubmissionRate])  # fmt: skip
 async def create_study(
     request: Request,
     session: SessionDep,
@@ -117,7 +117,7 @@ def _create(session: Session, spec: StudySpec, user: str, queue: JobQueue, setti
         return views.study_view(session, service.create_study(session, spec, user, queue=queue, limits=limits))
 
 
-@router.post("/api/studies/check", openapi_extra=SPEC_BODY, dependencies=[BodyLimit])
+@router.post("/api/studies/check", openapi_extra=SPEC_BODY)
 async def check_study(
     request: Request, session: SessionDep, user: CurrentUser, settings: SettingsDep, confirm: ConfirmQuery = False
 ) -> Any:
@@ -156,7 +156,7 @@ def cancel_study(study_id: IdPath, session: SessionDep, user: CurrentUser) -> An
 
 
 @router.post("/api/studies/{study_id}/variants", status_code=202, response_model=StudyPublic,
-             openapi_extra=SPEC_BODY, dependencies=[BodyLimit, SubmissionRate])  # fmt: skip
+             openapi_extra=SPEC_BODY, dependencies=[SubmissionRate])  # fmt: skip
 async def extend_study(
     study_id: IdPath,
     request: Request,
@@ -245,7 +245,7 @@ def _build_import(fields: dict[str, Any]) -> measurements.ImportRequest:
     )
 
 
-@router.post("/api/measurements", status_code=201, response_model=MeasurementPublic, dependencies=[BodyLimit])
+@router.post("/api/measurements", status_code=201, response_model=MeasurementPublic)
 async def import_measurement(request: Request, session: SessionDep, user: CurrentUser, settings: SettingsDep) -> Any:
     """A measurement: a ``text/csv`` body with ``?name=&sensor_side=&gear_ratio=&efficiency=``, or JSON."""
     parsed = await _import_request(request, settings.max_body_bytes)
