@@ -29,19 +29,32 @@ def encode_series(series: Mapping[str, Any]) -> bytes:
     return _to_parquet(pa.table(columns))
 
 
-def encode_poses(times_s: Any, poses: Any) -> bytes:
-    """Segment poses (M, N, 3) in long form: one row per (time, segment) with x_m, z_m, angle_rad."""
+def encode_poses(
+    times_s: Any, poses: Any, body_names: list[str] | None = None, body_poses: Any = None
+) -> bytes:
+    """Poses in long form: one row per (time, segment) with x_m, z_m, angle_rad (segments (M, N, 3)).
+
+    A full-vehicle run adds one row per (time, body) of ``body_poses`` (M, B, 3) with ``segment = -1`` and the
+    body's name in ``body`` (empty for the segment rows), after the segment rows."""
     times = np.asarray(times_s, dtype=np.float64).reshape(-1)
     frames = np.asarray(poses, dtype=np.float64)
     n_segments = int(frames.shape[1]) if frames.ndim == 3 and len(times) else 0
     flat = frames.reshape(len(times) * n_segments, 3) if n_segments else np.zeros((0, 3))
+    names = list(body_names or [])
+    bodies = np.asarray(body_poses if body_poses is not None else np.zeros((0, 0, 3)), dtype=np.float64)
+    if not names or bodies.shape != (len(times), len(names), 3):
+        names, bodies = [], np.zeros((0, 0, 3))
+    body_flat = bodies.reshape(-1, 3)
     table = pa.table(
         {
-            "time_s": np.repeat(times, n_segments),
-            "segment": np.tile(np.arange(n_segments, dtype=np.int32), len(times)),
-            "x_m": flat[:, 0],
-            "z_m": flat[:, 1],
-            "angle_rad": flat[:, 2],
+            "time_s": np.concatenate([np.repeat(times, n_segments), np.repeat(times, len(names))]),
+            "segment": np.concatenate(
+                [np.tile(np.arange(n_segments, dtype=np.int32), len(times)), np.full(len(body_flat), -1, np.int32)]
+            ),
+            "x_m": np.concatenate([flat[:, 0], body_flat[:, 0]]),
+            "z_m": np.concatenate([flat[:, 1], body_flat[:, 1]]),
+            "angle_rad": np.concatenate([flat[:, 2], body_flat[:, 2]]),
+            "body": pa.array([""] * len(flat) + names * len(times), pa.string()),
         }
     )
     return _to_parquet(table)

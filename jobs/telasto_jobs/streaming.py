@@ -2,7 +2,7 @@
 
 The simulation calls back about every 0.1 simulated s; rows are written at most every ``interval_s`` wall
 seconds (samples and poses accumulate in between) so a fast run does not flood the database. Poses are thinned
-to at most ``POSE_FPS`` frames per simulated second.
+to at most ``POSE_FPS`` frames per simulated second; a full-vehicle run's body poses travel with their frames.
 """
 
 from __future__ import annotations
@@ -37,6 +37,8 @@ class ProgressPublisher:
         self._samples: dict[str, list[float | None]] = {}
         self._pose_times: list[float] = []
         self._pose_frames: list[Any] = []
+        self._body_names: list[str] = []  # a full-vehicle run's bodies (type 1: none)
+        self._body_frames: list[Any] = []
         self._last_pose_time = -float("inf")
         self._progress: Progress | None = None
         self._last_flush = time.monotonic()
@@ -55,11 +57,21 @@ class ProgressPublisher:
         self._progress = Progress(fraction=fraction, sim_time_s=float(event.sim_time_s), eta_s=eta)
         for name, values in (getattr(event, "samples", None) or {}).items():
             self._samples.setdefault(name, []).extend(_finite(v) for v in values)
-        poses = getattr(event, "poses", None) or {}
-        for t, frame in zip(poses.get("times_s", []), poses.get("frames", []), strict=False):
+        self._collect_poses(getattr(event, "poses", None) or {})
+
+    def _collect_poses(self, poses: dict[str, Any]) -> None:
+        """Thin the frames to ``POSE_FPS``; the bodies of a vehicle frame stay with it."""
+        names, bodies = list(poses.get("body_names") or []), list(poses.get("bodies") or [])
+        if names and len(bodies) == len(poses.get("times_s", [])):
+            self._body_names = [str(n) for n in names]
+        else:
+            bodies = []
+        for i, (t, frame) in enumerate(zip(poses.get("times_s", []), poses.get("frames", []), strict=False)):
             if t >= self._last_pose_time + 1.0 / POSE_FPS - 1e-9:
                 self._pose_times.append(float(t))
                 self._pose_frames.append(_as_lists(frame))
+                if bodies:
+                    self._body_frames.append(_as_lists(bodies[i]))
                 self._last_pose_time = float(t)
 
     def pending_events(self) -> list[EventSpec]:
@@ -75,7 +87,10 @@ class ProgressPublisher:
         if any(self._samples.values()):
             events.append(("samples", self._samples))
         if self._pose_times:
-            events.append(("poses", {"times_s": self._pose_times, "frames": self._pose_frames}))
+            data: dict[str, Any] = {"times_s": self._pose_times, "frames": self._pose_frames}
+            if self._body_names and len(self._body_frames) == len(self._pose_times):
+                data.update(body_names=self._body_names, bodies=self._body_frames)
+            events.append(("poses", data))
         return events
 
     def flush(self) -> None:
@@ -88,6 +103,7 @@ class ProgressPublisher:
             owned = repository.record_progress(session, self.job_id, self.owner, self._progress, events)
         self.lost = not owned
         self._samples, self._pose_times, self._pose_frames, self._progress = {}, [], [], None
+        self._body_frames = []
 
 
 def _finite(value: Any) -> float | None:

@@ -178,7 +178,8 @@ def outcome_of(result: Any) -> Outcome:
     if result.status == "cancelled":
         return Outcome("cancelled", summary, "cancelled on request")
     series = encode_series(result.series)
-    poses = encode_poses(result.pose_times_s, result.poses)
+    bodies = (getattr(result, "body_names", None), getattr(result, "body_poses", None))  # full vehicle only
+    poses = encode_poses(result.pose_times_s, result.poses, *bodies)
     if result.status == "diverged":
         cause = summary.get("cause") or "unknown cause"
         error = f"diverged at {summary.get('diverged_at_s')} s: {cause}"

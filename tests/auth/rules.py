@@ -90,6 +90,7 @@ def _job_rules() -> dict[tuple[str, str], Rule]:
         ("GET", f"{job}/results.csv"): Rule("read", 200, on_job("/results.csv")),
         ("GET", f"{job}/results.parquet"): Rule("read", 200, on_job("/results.parquet")),
         ("GET", f"{job}/poses.parquet"): Rule("read", 200, on_job("/poses.parquet")),
+        ("GET", f"{job}/rig"): Rule("read", 200, on_job("/rig")),
         ("GET", f"{job}/events"): Rule("read", 200, on_job("/events")),
     }  # fmt: skip
 

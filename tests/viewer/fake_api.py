@@ -10,6 +10,7 @@ import json
 import threading
 import time
 from collections.abc import Iterator
+from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
@@ -17,6 +18,8 @@ import uvicorn
 from fastapi import FastAPI, HTTPException
 from fastapi.responses import StreamingResponse
 from telasto.sim.rig import Type1Rig
+from telasto.sim.settings import SimSettings
+from telasto.sim.vehicle_rig import VehicleRig
 
 HARDPOINTS = {
     "hpl_f_arm_to_frame": (262.13, -204.75, -13.115), "hpl_f_armaxle": (553.982, -112.0, -172.575),
@@ -42,8 +45,11 @@ def _item(kind: str, name: str, spec: dict[str, Any], revision: int = 1) -> dict
 class FakeApi:
     """The app, its recorded writes, and the job events it streams."""
 
-    def __init__(self, rig: Type1Rig, poses: np.ndarray, frames: int = 60) -> None:
+    def __init__(
+        self, rig: Type1Rig, poses: np.ndarray, frames: int = 60, vehicle: VehicleRun | None = None
+    ) -> None:
         self.rig, self.poses, self.frames = rig, poses, frames
+        self.vehicle = vehicle  # job VEHICLE_JOB: a full-vehicle run's rig and job events
         self.puts: list[tuple[str, str, dict[str, Any]]] = []
         self.jobs_posted: list[dict[str, Any]] = []
         self.specs = {
@@ -106,11 +112,18 @@ class FakeApi:
 
         @app.get("/api/jobs/{job_id}")
         def get_job(job_id: str) -> dict[str, Any]:
-            return self.job(job_id)
+            return self.vehicle.job if (self.vehicle and job_id == VEHICLE_JOB) else self.job(job_id)
+
+        @app.get("/api/jobs/{job_id}/rig")
+        def job_rig(job_id: str) -> dict[str, Any]:
+            if self.vehicle and job_id == VEHICLE_JOB:
+                return self.vehicle.rig.model_dump(mode="json")
+            return self.rig.model_dump(mode="json")
 
         @app.get("/api/jobs/{job_id}/events")
         def events(job_id: str, after: int = 0) -> StreamingResponse:
-            lines = (f"data: {json.dumps(e)}\n\n" for e in self.events() if e["seq"] > after)
+            stream = self.vehicle.events if (self.vehicle and job_id == VEHICLE_JOB) else list(self.events())
+            lines = (f"data: {json.dumps(e)}\n\n" for e in stream if e["seq"] > after)
             return StreamingResponse(lines, media_type="text/event-stream")
 
         # The generic library routes come last: /api/jobs/{id} must not match /api/{kind}/{name}.
@@ -130,6 +143,38 @@ class FakeApi:
             return _item(kind, name, body["spec"], revision=body["base_revision"] + 1)
 
         return app
+
+
+VEHICLE_JOB = "9"
+
+
+@dataclass
+class VehicleRun:
+    """A full-vehicle job as the API shows it: its rig, the public job and its event stream."""
+
+    rig: VehicleRig
+    job: dict[str, Any]
+    events: list[dict[str, Any]] = field(default_factory=list)
+
+
+def vehicle_run(rig: VehicleRig, settings: SimSettings) -> VehicleRun:
+    """Simulate ``rig`` and turn its progress events into the job events a worker would have written."""
+    from telasto.sim.vehicle.run import simulate_vehicle
+
+    events: list[dict[str, Any]] = [{"kind": "state", "data": {"state": "running", "progress": 0.0}}]
+
+    def collect(event: Any) -> None:
+        events.append({"kind": "samples", "data": event.samples})
+        events.append({"kind": "poses", "data": event.poses})
+
+    result = simulate_vehicle(rig, settings, collect)
+    summary = {k: v for k, v in result.summary.items() if isinstance(v, int | float | str | type(None))}
+    job = {"id": VEHICLE_JOB, "state": result.status, "progress": 1.0, "assembly": rig.assembly_name,
+           "revision": 1, "settings": settings.model_dump(mode="json"), "summary": summary}  # fmt: skip
+    events.append({"kind": "state", "data": {"state": result.status, "progress": 1.0, "summary": summary}})
+    for seq, event in enumerate(events, start=1):
+        event["seq"] = seq
+    return VehicleRun(rig, job, events)
 
 
 class ServerThread:

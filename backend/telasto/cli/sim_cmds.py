@@ -35,7 +35,9 @@ VEHICLE_ASSEMBLIES = ("thesis-sled", "thesis-sled-snow")  # seeded type-2/-3 ass
 VEHICLE_KEYS = (  # docs/vehicle.md
     "kind", "track_speed_kmh", "slip", "flat_slip", "motion_resistance_n", "drawbar_pull_n", "towing_force_n",
     "ground_thrust_n", "ground_resistance_n", "ground_normal_n", "weight_n", "pitch_deg", "front_travel_mm",
-    "f_spring_compression_mm", "r_spring_compression_mm", "max_sinkage_mm",
+    "f_spring_compression_mm", "r_spring_compression_mm", "max_sinkage_mm", "front_normal_n", "front_resistance_n",
+    "contact_length_mm", "belly_drag_n", "belly_normal_n", "belly_contact_mm", "max_rear_bump_stop_n",
+    "max_front_stop_n",
 )  # fmt: skip
 
 

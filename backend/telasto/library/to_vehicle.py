@@ -25,7 +25,8 @@ from telasto.library.resolve import (
 from telasto.library.seed_files import load_seed_library
 from telasto.library.specs import MaterialSpec
 from telasto.library.to_rig import MM_PER_M, WHEEL_ROLES, contact_params, rig_from_resolved
-from telasto.sim.rig import ContactParams, Point2
+from telasto.library.vehicle_parts import belly, coincide, param, stops, travel_stops, xyz, xz
+from telasto.sim.rig import ContactParams
 from telasto.sim.vehicle_rig import (
     CHASSIS,
     FrontSuspension,
@@ -44,31 +45,13 @@ FRONT_SHOCK_DELTA_RAD = 1e-4  # small lower-arm rotation for the shock's motion 
 SNOW_UNIT_WEIGHT_N_M3 = 0.0  # the soil library gives no snow density (Terzaghi's weight term left out)
 
 
-def _xz(sub: ResolvedSubsystem, hardpoint: str) -> Point2:
-    if hardpoint not in sub.hardpoints_mm:
-        raise ResolutionError(f"subsystems.{sub.role}.hardpoints.{hardpoint}", "missing")
-    x_mm, _, z_mm = sub.hardpoints_mm[hardpoint]
-    return (x_mm / MM_PER_M, z_mm / MM_PER_M)
-
-
-def _xyz(sub: ResolvedSubsystem, hardpoint: str) -> np.ndarray:
-    _xz(sub, hardpoint)  # the same missing-hardpoint error
-    return np.array(sub.hardpoints_mm[hardpoint], dtype=float) / MM_PER_M
-
-
-def _param(sub: ResolvedSubsystem, name: str) -> float:
-    if name not in sub.parameters:
-        raise ResolutionError(f"subsystems.{sub.role}.parameters.{name}", "missing")
-    return sub.parameters[name]
-
-
 def _chassis(sub: ResolvedSubsystem) -> PlanarBody:
     """All chassis parts (body, driver) lumped into one rigid body: total mass, combined cm and inertia."""
     parts = list(sub.template.parts.values())
     if not parts:
         raise ResolutionError(f"subsystems.{sub.role}.parts", "a chassis needs at least one part")
     mass = sum(p.mass_kg for p in parts)
-    cms = np.array([_xz(sub, p.cm_at) for p in parts])
+    cms = np.array([xz(sub, p.cm_at) for p in parts])
     masses = np.array([p.mass_kg for p in parts])
     cm = masses @ cms / mass
     inertia = sum(p.inertia.iyy_kgm2 for p in parts) + float(masses @ np.sum((cms - cm) ** 2, axis=1))
@@ -87,7 +70,7 @@ def _linkage(sub: ResolvedSubsystem) -> tuple[PlanarBody, ...]:
             continue
         mass = part.mass_kg + (extra if name == "rails" else 0.0)
         bodies.append(
-            PlanarBody(name=name, cm=_xz(sub, part.cm_at), mass_kg=mass, inertia_kgm2=part.inertia.iyy_kgm2)
+            PlanarBody(name=name, cm=xz(sub, part.cm_at), mass_kg=mass, inertia_kgm2=part.inertia.iyy_kgm2)
         )
     return tuple(bodies)
 
@@ -103,7 +86,7 @@ def _joints_and_wheels(
         if i in WHEEL_ROLES:
             wheels.append((i, "rails" if j in LUMPED_INTO_RAILS else j))
         elif i in bodies and j in bodies:
-            joints.append(RevoluteJoint(name=name, body_i=i, body_j=j, at=_xz(sub, joint.at)))
+            joints.append(RevoluteJoint(name=name, body_i=i, body_j=j, at=xz(sub, joint.at)))
         else:
             raise ResolutionError(f"subsystems.{sub.role}.joints.{name}", f"joins unknown parts {i}, {j}")
     return tuple(joints), tuple(wheels)
@@ -116,8 +99,8 @@ def _forces(sub: ResolvedSubsystem, bodies: set[str]) -> tuple[LinkForce, ...]:
         where = f"subsystems.{sub.role}.force_elements.{name}"
         if el.part_i not in bodies or el.part_j not in bodies or el.j_at is None:
             continue  # the tensioner spring is the Type1Rig tensioner
-        if el.type == "bump_stop" and el.free_length is None:
-            continue  # coincident stop points without a clearance define no stop direction (docs/vehicle.md)
+        if el.type == "bump_stop" and (el.free_length is None or coincide(sub, el.i_at, el.j_at)):
+            continue  # a compression stop (vehicle_parts.stops); without a clearance no stop (docs/vehicle.md)
         if el.free_length is None:
             raise ResolutionError(where, "a spring-damper needs a free_length parameter")
         forces.append(
@@ -126,11 +109,11 @@ def _forces(sub: ResolvedSubsystem, bodies: set[str]) -> tuple[LinkForce, ...]:
                 kind="strap" if el.type == "bump_stop" else "spring_damper",
                 body_i=el.part_i,
                 body_j=el.part_j,
-                i_at=_xz(sub, el.i_at),
-                j_at=_xz(sub, el.j_at),
-                stiffness_n_per_m=_param(sub, el.stiffness),
-                damping_ns_per_m=0.0 if el.damping is None else _param(sub, el.damping),
-                free_length_m=_param(sub, el.free_length) / MM_PER_M,
+                i_at=xz(sub, el.i_at),
+                j_at=xz(sub, el.j_at),
+                stiffness_n_per_m=param(sub, el.stiffness),
+                damping_ns_per_m=0.0 if el.damping is None else param(sub, el.damping),
+                free_length_m=param(sub, el.free_length) / MM_PER_M,
             )
         )
     return tuple(forces)
@@ -148,10 +131,10 @@ def hard_road_contact(material: MaterialSpec) -> ContactParams:
 
 def motion_ratio(sub: ResolvedSubsystem) -> float:
     """Shock length change per vertical travel of the outer lower ball joint (3D, small rotation)."""
-    a = _xyz(sub, "hpl_lower_arm_front_loc")
-    axis = _xyz(sub, "hpl_lower_arm_rear_loc") - a
+    a = xyz(sub, "hpl_lower_arm_front_loc")
+    axis = xyz(sub, "hpl_lower_arm_rear_loc") - a
     axis /= np.linalg.norm(axis)
-    low, up, out = (_xyz(sub, n) for n in ("hpl_shock_low_loc", "hpl_shock_up_loc", "hpl_lower_arm_out_loc"))
+    low, up, out = (xyz(sub, n) for n in ("hpl_shock_low_loc", "hpl_shock_up_loc", "hpl_lower_arm_out_loc"))
     v_low = np.cross(axis, low - a)
     v_out = np.cross(axis, out - a)
     direction = (low - up) / np.linalg.norm(low - up)
@@ -164,9 +147,9 @@ def motion_ratio(sub: ResolvedSubsystem) -> float:
 def _front(resolved: ResolvedAssembly, sub: ResolvedSubsystem, skis: bool) -> FrontSuspension:
     parts = sub.template.parts
     ratio = motion_ratio(sub)
-    k, c = _param(sub, "shock_stiffness_n_per_m"), _param(sub, "shock_damping_ns_per_m")
-    length = float(np.linalg.norm(_xyz(sub, "hpl_shock_low_loc") - _xyz(sub, "hpl_shock_up_loc")))
-    preload = k * max(_param(sub, "shock_free_length_mm") / MM_PER_M - length, 0.0) * ratio
+    k, c = param(sub, "shock_stiffness_n_per_m"), param(sub, "shock_damping_ns_per_m")
+    length = float(np.linalg.norm(xyz(sub, "hpl_shock_low_loc") - xyz(sub, "hpl_shock_up_loc")))
+    preload = k * max(param(sub, "shock_free_length_mm") / MM_PER_M - length, 0.0) * ratio
     unsprung = sum(parts[n].mass_kg for n in ("skileg", "ski_wheel")) + 0.5 * sum(
         parts[n].mass_kg for n in ("lower_arm", "upper_arm")
     )
@@ -177,22 +160,23 @@ def _front(resolved: ResolvedAssembly, sub: ResolvedSubsystem, skis: bool) -> Fr
         )
     return FrontSuspension(
         kind="skis" if skis else "wheels",
-        center=_xz(sub, "hpl_ski_bushing_line_loc"),
-        radius_m=_param(sub, "ski_wheel_radius_mm") / MM_PER_M,
+        center=xz(sub, "hpl_ski_bushing_line_loc"),
+        radius_m=param(sub, "ski_wheel_radius_mm") / MM_PER_M,
         mass_kg=2 * unsprung,
         inertia_kgm2=2 * parts["ski_wheel"].inertia.iyy_kgm2,
         wheel_rate_n_per_m=2 * k * ratio**2,
         damping_ns_per_m=2 * c * ratio**2,
         preload_n=2 * preload,
-        ski_length_m=_param(sub, "ski_contact_length_mm") / MM_PER_M,
-        ski_width_m=_param(sub, "ski_width_mm") / MM_PER_M,
+        ski_length_m=param(sub, "ski_contact_length_mm") / MM_PER_M,
+        ski_width_m=param(sub, "ski_width_mm") / MM_PER_M,
         contact=hard_road_contact(resolved.materials[contact.material]),
+        **travel_stops(sub),
     )
 
 
 def _terrain(resolved: ResolvedAssembly, sub: ResolvedSubsystem) -> HardRoad | SoftSoil:
     surface = str(getattr(sub.template, "surface"))  # noqa: B009 - a terrain template has a surface
-    z = _xz(sub, "hps_road_origin")[1]
+    z = xz(sub, "hps_road_origin")[1]
     if surface == "hard_road":
         contact = next(iter(sub.template.contacts.values()), None)
         if contact is None or contact.material not in resolved.materials:
@@ -212,7 +196,7 @@ def _terrain(resolved: ResolvedAssembly, sub: ResolvedSubsystem) -> HardRoad | S
         soil_name=str(name),
         soil=soil,
         unit_weight_n_m3=SNOW_UNIT_WEIGHT_N_M3,
-        rebound_m=_param(sub, "rebound_mm") / MM_PER_M,
+        rebound_m=param(sub, "rebound_mm") / MM_PER_M,
     )
 
 
@@ -230,15 +214,18 @@ def vehicle_from_resolved(resolved: ResolvedAssembly, towing_force_n: float = 0.
     names = {CHASSIS} | {b.name for b in linkage}
     joints, wheels = _joints_and_wheels(rear, names)
     terrain = _terrain(resolved, resolved.of_kind("terrain"))
+    chassis = resolved.of_kind("chassis")
     return VehicleRig(
         kind="type2" if terrain.kind == "hard_road" else "type3",
         assembly_name=resolved.name,
         assembly_hash=resolved.resolved_hash,
         track_system=rig_from_resolved(replace(resolved, rig="type1")),
-        chassis=_chassis(resolved.of_kind("chassis")),
+        chassis=_chassis(chassis),
+        belly=belly(chassis),
         linkage=linkage,
         joints=joints,
         forces=_forces(rear, names),
+        stops=stops(rear, names),
         wheel_bodies=wheels,
         rail_body="rails",
         front=_front(resolved, resolved.of_kind("front_suspension"), skis=terrain.kind == "soft_soil"),

@@ -40,6 +40,9 @@ class SimResult:
     pose_times_s: np.ndarray
     poses: np.ndarray
     holder_names: list[str] = field(default_factory=list)
+    # full vehicle only (type 1: empty): poses (M, B, 3) of the named bodies at pose_times_s
+    body_names: list[str] = field(default_factory=list)
+    body_poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 3)))
 
 
 ProgressCallback = Callable[[ProgressEvent], "bool | None"]
@@ -70,23 +73,34 @@ def _solver_type(name: str) -> Any:
     return {"VelocityVerlet": exu.DynamicSolverType.VelocityVerlet, "RK44": exu.DynamicSolverType.RK44}[name]
 
 
+def solve(mbs: Any, simulation: Any, integrator: str) -> str | None:
+    """Run Exudyn's dynamic solver; returns None, or the solver's error (a blown-up state: a divergence).
+
+    While it runs, numpy's BLAS is held to one thread: the pre-step's small numpy calls otherwise wake
+    OpenBLAS workers that spin on the other core (perf, a 2 s road run: 3.7 % of the samples in
+    ``blas_thread_server``, 1.7 % with this, the rest outside the solve). Stdout stays clean for the CLI."""
+    import exudyn as exu
+    from threadpoolctl import threadpool_limits
+
+    exu.config.printToConsole = False
+    try:
+        with threadpool_limits(limits=1, user_api="blas"):
+            exu.SolveDynamic(mbs, simulation, solverType=_solver_type(integrator))
+        return None
+    except Exception as exc:  # the solver reports a blown-up state as an exception: that is divergence
+        return f"solver stopped: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
+    finally:
+        exu.config.printToConsole = True
+
+
 def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback | None = None) -> SimResult:
     """Build and run the model; a diverging model is a result (``diverged``); only bad input raises."""
-    import exudyn as exu
-
     started = time.perf_counter()
     cpu_started = time.process_time()
     built = build_model(rig, settings)
     recorder = Recorder(built, on_progress, started)
     built.mbs.SetPreStepUserFunction(recorder.pre_step)
-    error: str | None = None
-    exu.config.printToConsole = False  # keep stdout clean (the CLI prints JSON there)
-    try:
-        exu.SolveDynamic(built.mbs, simulation_settings(built), solverType=_solver_type(settings.integrator))
-    except Exception as exc:  # the solver reports a blown-up state as an exception: that is divergence
-        error = f"solver stopped: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
-    finally:
-        exu.config.printToConsole = True
+    error = solve(built.mbs, simulation_settings(built), settings.integrator)
     if recorder.callback_error is not None:
         raise recorder.callback_error  # the caller's progress callback failed: that is not a divergence
     wall = time.perf_counter() - started

@@ -40,22 +40,46 @@ class RevoluteJoint(_Frozen):
     at: Point2
 
 
-class LinkForce(_Frozen):
-    """A force element along the line between two attachment points.
-
-    ``spring_damper``: F = k (L0 - L) + c (-dL/dt), pushing apart when compressed below the free length.
-    ``strap``: a limiter strap/rope: tension k (L - L0) only while longer than its free length L0.
-    """
+class _LineElement(_Frozen):
+    """A spring element along the line between two attachment points (nominal geometry)."""
 
     name: str
-    kind: Literal["spring_damper", "strap"]
     body_i: str
     body_j: str
     i_at: Point2
     j_at: Point2
     stiffness_n_per_m: float = Field(ge=0)
     damping_ns_per_m: float = Field(ge=0, default=0.0)
+
+
+class LinkForce(_LineElement):
+    """``spring_damper``: F = k (L0 - L) + c (-dL/dt), pushing apart when compressed below the free length.
+    ``strap``: a limiter strap/rope: tension k (L - L0) only while longer than its free length L0.
+    """
+
+    kind: Literal["spring_damper", "strap"]
     free_length_m: float = Field(gt=0)
+
+
+class OneSidedStop(_LineElement):
+    """A one-sided spring (Adams bump stop / rebound stop), built by ``limits.py`` as a compiled connector.
+
+    ``compression``: pushes apart with k (L0 - L) + damping while shorter than ``free_length_m``;
+    ``tension``: pulls together while longer.
+    """
+
+    sense: Literal["compression", "tension"]
+    free_length_m: float = Field(ge=0)
+
+
+class Belly(_Frozen):
+    """The chassis skid plate ("belly", Adams "hull") as a polyline in the chassis frame, front to rear.
+
+    Type 3: where it is below the snow it carries Bekker pressure and the belly shear stress (thesis eq. 12).
+    """
+
+    points: tuple[Point2, ...] = Field(min_length=2, description="nominal geometry, front (-x) first")
+    width_m: float = Field(gt=0, description="contact width b_b of the skid plate")
 
 
 class FrontSuspension(_Frozen):
@@ -79,6 +103,14 @@ class FrontSuspension(_Frozen):
     ski_width_m: float = Field(gt=0, default=0.15, description="width of ONE ski (type 3)")
     count: int = Field(ge=1, default=2)
     contact: ContactParams
+    bump_travel_m: float | None = Field(
+        default=None, gt=0, description="ski/wheel travel up from the nominal position to the bump stop (None: none)"
+    )
+    rebound_travel_m: float | None = Field(
+        default=None, ge=0, description="travel down from the nominal position to the rebound stop (None: none)"
+    )
+    stop_stiffness_n_per_m: float = Field(default=0.0, ge=0, description="travel stops, both sides together")
+    stop_damping_ns_per_m: float = Field(default=0.0, ge=0)
 
 
 class HardRoad(_Frozen):
@@ -112,9 +144,11 @@ class VehicleRig(_Frozen):
     linkage: tuple[PlanarBody, ...] = Field(description="rear arms, swings, rails, ... (not the wheels)")
     joints: tuple[RevoluteJoint, ...]
     forces: tuple[LinkForce, ...]
+    stops: tuple[OneSidedStop, ...] = Field(default=(), description="linkage bump stops (compiled one-sided)")
     wheel_bodies: tuple[tuple[str, str], ...] = Field(description="(wheel name, body carrying its axle)")
     rail_body: str = Field(description="the body carrying the slide rail surface and the tensioner")
     front: FrontSuspension
+    belly: Belly | None = Field(default=None, description="skid plate; None: no belly contact")
     terrain: HardRoad | SoftSoil = Field(discriminator="kind")
     towing_force_n: float = Field(default=0.0, ge=0, description="horizontal pull backwards on the chassis")
     start_height_m: float = Field(
@@ -124,7 +158,7 @@ class VehicleRig(_Frozen):
     @model_validator(mode="after")
     def _bodies_known(self) -> VehicleRig:
         names = {CHASSIS} | {b.name for b in self.linkage}
-        items: list[RevoluteJoint | LinkForce] = [*self.joints, *self.forces]
+        items: list[RevoluteJoint | LinkForce | OneSidedStop] = [*self.joints, *self.forces, *self.stops]
         for item in items:
             for field in ("body_i", "body_j"):
                 if getattr(item, field) not in names:

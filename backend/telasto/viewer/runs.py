@@ -1,4 +1,4 @@
-"""A run as the view sees it: the samples and segment poses received so far, and a playback clock.
+"""A run as the view sees it: the samples and poses (segments; a vehicle's bodies) so far, and a playback clock.
 
 Both finished and running jobs fill a :class:`RunRecord` from the same job events
 (``samples`` and ``poses``, docs/CONTRACTS.md); playback then reads frames from it by time.
@@ -28,6 +28,9 @@ class RunRecord:
     series: dict[str, list[float]] = field(default_factory=lambda: {name: [] for name in SERIES})
     pose_times_s: list[float] = field(default_factory=list)
     frames: list[np.ndarray] = field(default_factory=list)
+    # a full-vehicle run: its bodies' names and, per frame, their poses (B, 3) (None: none came with it)
+    body_names: list[str] = field(default_factory=list)
+    body_frames: list[np.ndarray | None] = field(default_factory=list)
     last_seq: int = 0
 
     @property
@@ -62,11 +65,23 @@ class RunRecord:
             self.series[name].extend(values if len(values) == len(times) else [float("nan")] * len(times))
 
     def _add_poses(self, data: dict[str, Any]) -> None:
-        for time_s, frame in zip(data.get("times_s", []), data.get("frames", []), strict=False):
+        names, bodies = list(data.get("body_names") or []), list(data.get("bodies") or [])
+        if names:
+            self.body_names = [str(n) for n in names]
+        for i, (time_s, frame) in enumerate(zip(data.get("times_s", []), data.get("frames", []), strict=False)):
             if self.pose_times_s and time_s <= self.pose_times_s[-1]:
                 continue
             self.pose_times_s.append(float(time_s))
             self.frames.append(np.asarray(frame, dtype=float))
+            body = np.asarray(bodies[i], dtype=float) if i < len(bodies) else None
+            self.body_frames.append(body if body is not None and body.shape == (len(names), 3) else None)
+
+    def bodies_at(self, index: int) -> dict[str, np.ndarray]:
+        """The body poses (name -> x_m, z_m, angle_rad) of frame ``index``; empty for a type-1 run."""
+        body = self.body_frames[index] if 0 <= index < len(self.body_frames) else None
+        if body is None or len(body) != len(self.body_names):
+            return {}
+        return {name: body[k] for k, name in enumerate(self.body_names)}
 
     def _apply_state(self, data: dict[str, Any]) -> None:
         self.state = str(data.get("state", self.state))

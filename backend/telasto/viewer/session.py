@@ -13,6 +13,7 @@ from typing import Any, Literal
 import viser
 
 from telasto.sim.rig import Type1Rig
+from telasto.sim.vehicle_rig import VehicleRig
 from telasto.viewer.design_panel import DesignPanel
 from telasto.viewer.hardpoints import ArmLink, arm_links, find_hardpoints_mm
 from telasto.viewer.run_panel import RunPanel
@@ -20,6 +21,8 @@ from telasto.viewer.runs import RunRecord
 from telasto.viewer.scene import AssemblyScene
 from telasto.viewer.selection import Selection
 from telasto.viewer.source import ApiSource, SourceError
+from telasto.viewer.vehicle_ground import is_road, travel_m
+from telasto.viewer.vehicle_scene import CAMERA_LOOK_AT, CAMERA_POSITION, VehicleScene
 from telasto.viewer.wrap import wrap_for_view
 
 TICK_S = 1.0 / 30.0
@@ -33,6 +36,9 @@ class ClientSession:
         self.client = client
         self.source = source
         self.scene = AssemblyScene(client.scene, client.atomic)
+        self.vehicle_scene = VehicleScene(client.scene, client.atomic)  # a type-2/-3 run
+        self._vehicle: VehicleRig | None = None
+        self._follow: viser.GuiCheckboxHandle | None = None
         self._stop = threading.Event()
         self._lock = threading.Lock()
         self._record: RunRecord | None = None
@@ -42,7 +48,7 @@ class ClientSession:
         self._threads: list[threading.Thread] = []
         self._header = client.gui.add_markdown("**telasto** · choose a run or an assembly")
         self._show_track = client.gui.add_checkbox("Show track", initial_value=True, hint="hide the belt")
-        self._show_track.on_update(lambda _: self.scene.set_track_visible(bool(self._show_track.value)))
+        self._show_track.on_update(lambda _: self._set_track_visible(bool(self._show_track.value)))
         self._tabs: viser.GuiTabGroupHandle | None = None  # created with the first tab (empty groups show)
         self._run_panel: RunPanel | None = None
         self._design: DesignPanel | None = None
@@ -89,13 +95,18 @@ class ClientSession:
         record = RunRecord(job_id=str(job["id"]))
         record.apply_job(job)
         project = self.source.project_name(job.get("project_id"))  # the job's names resolve in its project
-        rig = self.source.rig(str(job["assembly"]), job.get("revision"), project)
+        rig = self._job_rig(job, project)
         self._header.content = f"**Run {job['id']}** · {job['assembly']} rev {job.get('revision', '?')}"
-        self.show_rig(rig, self._arms_of(str(job["assembly"]), job.get("revision"), project))
+        if isinstance(rig, VehicleRig):
+            self.show_vehicle(rig, travel_m(job.get("settings") or {}))
+            pitch_radius = rig.track_system.sprocket.pitch_radius_m
+        else:
+            self.show_rig(rig, self._arms_of(str(job["assembly"]), job.get("revision"), project))
+            pitch_radius = rig.sprocket.pitch_radius_m
         if self._run_panel is None:
             with self._tab_group().add_tab("Run", viser.Icon.PLAYER_PLAY):
                 self._run_panel = RunPanel(self.client.gui, self._show_frame)
-        self._run_panel.start_run(rig.sprocket.pitch_radius_m)
+        self._run_panel.start_run(pitch_radius)
         with self._lock:
             self._record = record
             self._version += 1
@@ -121,9 +132,50 @@ class ClientSession:
             self._tabs = self.client.gui.add_tab_group()
         return self._tabs
 
+    def _job_rig(self, job: dict[str, Any], project: str | None) -> Type1Rig | VehicleRig:
+        """The rig the job runs (stored with it); the assembly's type-1 rig from an API without that route."""
+        try:
+            return self.source.job_rig(str(job["id"]))
+        except SourceError:
+            return self.source.rig(str(job["assembly"]), job.get("revision"), project)
+
+    def show_vehicle(self, rig: VehicleRig, travel: float) -> bool:
+        """Draw a full vehicle at its start pose on its ground; False (and a notice) when it cannot be placed."""
+        from telasto.sim.vehicle.placement import VehicleStartError
+        from telasto.sim.wrapper import WrapError, wrap_track
+
+        self.scene.clear()
+        self._rig, self._vehicle = None, rig
+        try:
+            self.vehicle_scene.show(rig, wrap_track(rig.track_system), travel)
+        except (WrapError, VehicleStartError) as exc:
+            self._notify("Cannot draw the vehicle", str(exc), "red")
+            return False
+        self.client.camera.position = CAMERA_POSITION
+        self.client.camera.look_at = CAMERA_LOOK_AT
+        if self._follow is None:
+            self._follow = self.client.gui.add_checkbox(
+                "Follow vehicle", initial_value=True, hint="keep the sled in view: the ground moves past"
+            )
+            self._follow.on_update(lambda _: self._set_follow(bool(self._follow and self._follow.value)))
+        return True
+
+    def _set_track_visible(self, visible: bool) -> None:
+        self.scene.set_track_visible(visible)
+        self.vehicle_scene.set_track_visible(visible)
+
+    def _set_follow(self, follow: bool) -> None:
+        self.vehicle_scene.follow = follow
+        record = self._record
+        if record is not None and record.frames and self._run_panel is not None:
+            self._show_frame(record.frame_index_at(self._run_panel.clock.time_s))
+
     def show_rig(self, rig: Type1Rig, arms: list[ArmLink] | None = None) -> bool:
         """Draw ``rig`` with its wrapped track; False (and a notice) when the track does not wrap."""
         outcome = wrap_for_view(rig)
+        if self._vehicle is not None:
+            self.vehicle_scene.clear()
+            self._vehicle = None
         self._rig = rig
         if arms is not None:
             self._arms = arms
@@ -192,6 +244,12 @@ class ClientSession:
         if record is None or index >= len(record.frames):
             return
         frame = record.frames[index]
+        if self._vehicle is not None:
+            self.vehicle_scene.move(frame, record.bodies_at(index))
+            if not is_road(self._vehicle):
+                last = index == len(record.frames) - 1 and record.finished
+                self.vehicle_scene.update_rut(record.frames, index, force=last)
+            return
         if self._rig is not None:
             pitch_radius = self._rig.sprocket.pitch_radius_m
             self.scene.turn_sprocket(record.sprocket_angle_at(record.pose_times_s[index], pitch_radius))

@@ -17,6 +17,7 @@ import httpx
 from telasto.config import Settings
 from telasto.db.models_auth import DEFAULT_PROJECT_ID
 from telasto.sim.rig import Type1Rig
+from telasto.sim.vehicle_rig import VehicleRig
 from telasto.viewer.identity import ClientIdentity
 
 
@@ -74,6 +75,11 @@ class ApiSource:
     def rig(self, assembly: str, revision: int | None = None, project: str | None = None) -> Type1Rig:
         path = f"/api/assemblies/{assembly}/rig"
         return Type1Rig.model_validate(self._get(path, revision=revision, project=project or self.project))
+
+    def job_rig(self, job_id: str) -> Type1Rig | VehicleRig:
+        """The rig stored with a job: a ``VehicleRig`` for a type-2/-3 run, else a ``Type1Rig``."""
+        data = self._get(f"/api/jobs/{job_id}/rig")
+        return VehicleRig.model_validate(data) if "track_system" in data else Type1Rig.model_validate(data)
 
     def item(
         self, kind: str, name: str, revision: int | None = None, project: str | None = None

@@ -136,6 +136,13 @@ def poses_parquet(job_id: IdPath, request: Request, session: SessionDep) -> Resp
     return _download(request, session, job_id, "parquet", "poses")
 
 
+@router.get("/{job_id}/rig", summary="The resolved rig the job runs (a Type1Rig, or a VehicleRig for type 2/3)")
+def job_rig(job_id: IdPath, session: SessionDep) -> dict[str, Any]:
+    """As stored with the job at submission (SI, side view): what the 3D view draws a run with."""
+    with _http_errors():
+        return dict(interface.get(session, job_id).rig)
+
+
 @dataclass(frozen=True)
 class StreamAccess:
     """Who reads a stream: the request's scope, and (team mode) its token, looked up again at every poll so

@@ -10,7 +10,9 @@ implementation) give the loads, applied to the segments as force vectors once ev
 * shear: Janosi-Hanamoto (eq. 10) on the shear displacement each segment has accumulated since it entered
   the snow (the dynamic form of j = i x), opposing the belt's slip; capped per segment at the Terzaghi
   grouser force (eq. 16) when the bulldozing check (eq. 17) says the lugs push their own wedges;
-* skis: Bekker pressure on the ski plates (fresh snow) and their compaction resistance (Bekker's R_c).
+* skis: Bekker pressure on the ski plates (fresh snow) and their compaction resistance (Bekker's R_c);
+* belly (``belly.py``): the skid plate's cells below the snow carry the same memory pressure and the belly
+  shear stress (eq. 12), on the chassis; they leave their rut in the same memory.
 The horizontal component of the normal force on an inclined segment is the track's compaction resistance.
 """
 
@@ -21,7 +23,8 @@ from typing import TYPE_CHECKING, Any, cast
 
 import numpy as np
 
-from telasto.sim.vehicle_rig import SoftSoil, VehicleRig
+from telasto.sim.vehicle.belly import BellyContact
+from telasto.sim.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 from telasto.terra import grousers, relations
 
 if TYPE_CHECKING:
@@ -29,7 +32,7 @@ if TYPE_CHECKING:
 
 RUT_CELL_M = 0.005  # resolution of the terrain memory along x
 FLAT_SIN = 0.1  # segments within ~6 deg of horizontal count as the flat contact (slip measurement)
-SNOW_EVERY_STEPS = 2  # snow loads are refreshed this often (the controller's default period)
+SNOW_EVERY_STEPS = 4  # snow loads are refreshed this often: 2.4 kHz, the controller's default period (docs/vehicle.md)
 
 
 class NoBearingError(ValueError):
@@ -73,6 +76,7 @@ class SnowGround:
         bottoms: list[Any],
         front_marker: Any,
         box: tuple[np.ndarray, np.ndarray],
+        chassis_marker: Any = None,
     ) -> None:
         import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 
@@ -95,12 +99,13 @@ class SnowGround:
         self.front_load = mbs.AddLoad(
             eii.LoadForceVector(markerNumber=front_marker, loadVector=[0.0, 0.0, 0.0])
         )
-        self.totals_now = [0.0] * 8
-        self.contact_length_m = self.slip_speed_m_s = 0.0
+        self._ski_now = (0.0, 0.0)
+        self._state = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))  # a, bottom x, depth, v_t
         self._last_t: float | None = None
         self._seg0 = self._front = 0
         self._reference = np.zeros((n, 3))
         self._front_ref = np.zeros(2)
+        self.belly = None if rig.belly is None else BellyContact(mbs, rig, chassis_marker)
 
     def bind(self, model: VehicleModel) -> None:
         """Take the state indices after the system is assembled."""
@@ -108,13 +113,30 @@ class SnowGround:
         self._front = model.mbs.GetNodeODE2Index(model.nodes["front"])
         self._reference = model.segment_reference
         self._front_ref = model.placement.point(self.rig.front.center)
+        if self.belly is not None:
+            chassis = model.mbs.GetNodeODE2Index(model.nodes[CHASSIS])
+            self.belly.bind(chassis, model.placement.point(self.rig.chassis.cm), model.placement.pitch_rad)
 
     def pressure_pa(self, depth: np.ndarray, width: float) -> np.ndarray:
         s = self.soil
-        return np.asarray(relations.bekker_pressure_pa(np.clip(depth, 0.0, None), width, s.n, s.kc, s.kphi))
+        return np.asarray(relations.bekker_pressure_pa(np.maximum(depth, 0.0), width, s.n, s.kc, s.kphi))
+
+    def memory_pressure_pa(self, x: np.ndarray, depth: np.ndarray, width: float) -> np.ndarray:
+        """Bekker pressure at sinkage ``depth`` where it is deeper than the rut remembered at ``x``; above the
+        rut the elastic unload line over ``rebound_m``; nothing above the snow surface."""
+        rut = self.rut[self._cells(x)]
+        fresh = self.pressure_pa(depth, width)
+        unload = np.minimum(np.maximum(1.0 - (rut - depth) / self.snow.rebound_m, 0.0), 1.0)
+        reload = self.pressure_pa(rut, width) * unload
+        return np.where(depth > 0.0, np.where(depth >= rut, fresh, reload), 0.0)
+
+    def _cells(self, x: np.ndarray) -> np.ndarray:
+        # np.minimum/np.maximum: np.clip costs ~5x more on arrays this small (the update runs at 2.4 kHz)
+        return np.minimum(np.maximum(((x - self.x0) / RUT_CELL_M).astype(int), 0), len(self.rut) - 1)
 
     def apply(self, mbs: Any, t: float, step: int) -> None:
-        """Refresh the segment and ski loads (every ``SNOW_EVERY_STEPS`` steps)."""
+        """Refresh the segment, ski and belly loads (every ``SNOW_EVERY_STEPS`` steps); outputs wait for
+        ``totals`` (the sampling rate, not the update rate)."""
         if (step - 1) % SNOW_EVERY_STEPS:
             return
         dt = 0.0 if self._last_t is None else t - self._last_t
@@ -124,50 +146,28 @@ class SnowGround:
         n = len(self.loads)
         poses = self._reference + q[self._seg0 : self._seg0 + 3 * n].reshape(n, 3)
         vel = qt[self._seg0 : self._seg0 + 3 * n].reshape(n, 3)
-        forces, depth = self._segment_forces(poses, vel, dt)
-        for k in np.flatnonzero(np.any(forces != self.forces, axis=1)):
+        forces = self._segment_forces(poses, vel, dt)
+        for k in np.flatnonzero((forces != self.forces).any(axis=1)):
             mbs.SetLoadParameter(self.loads[k], "loadVector", [forces[k, 0], forces[k, 1], 0.0])
         self.forces = forces
-        ski = self._ski(q, qt)
-        mbs.SetLoadParameter(self.front_load, "loadVector", [ski[0], ski[1], 0.0])
-        normal = np.column_stack([np.sin(poses[:, 2]), -np.cos(poses[:, 2])])
-        along_normal = -np.sum(forces * normal, axis=1)  # the normal (pressure) part of each load
-        pressure_x = along_normal * -normal[:, 0]
-        self.totals_now = [
-            float(np.sum(forces[:, 1])),
-            float(-np.sum(forces[:, 0] - pressure_x)),  # shear thrust, forward (-x) positive
-            float(np.sum(pressure_x)),  # compaction (normal-force) resistance of the track, +x
-            float(np.max(depth[self.contact], initial=0.0)),
-            ski[1],
-            ski[0],
-            self.contact_length_m,
-            self.slip_speed_m_s,
-        ]
+        self._ski_now = self._ski(q, qt)
+        if self.belly is not None:
+            self._belly(mbs, q, qt)
+        mbs.SetLoadParameter(self.front_load, "loadVector", [self._ski_now[0], self._ski_now[1], 0.0])
 
-    def _segment_forces(self, poses: np.ndarray, vel: np.ndarray, dt: float) -> tuple[np.ndarray, np.ndarray]:
+    def _segment_forces(self, poses: np.ndarray, vel: np.ndarray, dt: float) -> np.ndarray:
+        """Loads (n, 2) on the segments' outer-surface points; updates j, the contact flags and the rut.
+
+        A segment's outward normal is (sin a, -cos a) (down on the lower run), its tangent (cos a, sin a)."""
         s = self.soil
         a = poses[:, 2]
-        normal = np.column_stack([np.sin(a), -np.cos(a)])  # outward from the loop (down on the lower run)
-        tangent = np.column_stack([np.cos(a), np.sin(a)])
-        bottom = poses[:, :2] + self.r_j * normal
-        depth = self.snow.surface_z_m - bottom[:, 1]
-        cells = np.clip(((bottom[:, 0] - self.x0) / RUT_CELL_M).astype(int), 0, len(self.rut) - 1)
-        rut = self.rut[cells]
-        fresh = self.pressure_pa(depth, self.width)
-        reload = self.pressure_pa(rut, self.width) * np.clip(
-            1.0 - (rut - depth) / self.snow.rebound_m, 0.0, 1.0
-        )
-        p = np.where(depth >= rut, fresh, reload)
-        p = np.where((normal[:, 1] < -0.5) & (depth > 0.0), p, 0.0)
+        sin_a, cos_a = np.sin(a), np.cos(a)
+        bottom_x, bottom_z = poses[:, 0] + self.r_j * sin_a, poses[:, 1] - self.r_j * cos_a
+        depth = self.snow.surface_z_m - bottom_z
+        p = np.where(cos_a > 0.5, self.memory_pressure_pa(bottom_x, depth, self.width), 0.0)  # facing down
         contact = p > 0.0
-        xs = bottom[contact, 0]
-        self.contact_length_m = float(np.ptp(xs)) + 2 * self.half if len(xs) else 0.0
-        spin = vel[:, 2:3] * self.r_j * np.column_stack([-normal[:, 1], normal[:, 0]])
-        v_t = np.sum((vel[:, :2] + spin) * tangent, axis=1)  # belt slip speed over the ground
-        # slip from the flat part only: where the belt enters the snow it moves forward over it (approach)
-        ref = float(np.angle(np.mean(np.exp(1j * a[contact])))) if contact.any() else 0.0  # circular mean
-        flat = contact & (np.abs(np.sin(a - ref)) < FLAT_SIN)  # near the run's median angle (pitched run)
-        self.slip_speed_m_s = float(np.mean(v_t[flat])) if flat.any() else 0.0
+        # belt slip speed over the ground along the tangent: v . t + omega r_j (the outer surface's spin)
+        v_t = vel[:, 0] * cos_a + vel[:, 1] * sin_a + vel[:, 2] * self.r_j
         self.j = np.where(contact, np.where(self.contact, self.j, 0.0) + v_t * dt, 0.0)
         self.contact = contact
         tau = relations.janosi_hanamoto_shear_pa(
@@ -183,19 +183,38 @@ class SnowGround:
                 self.phi,  # element-wise
             )
             shear = np.minimum(shear, np.asarray(cap) * self.width)
-        forces = -(p * self.area)[:, None] * normal - (np.sign(self.j) * shear)[:, None] * tangent
-        self._remember(bottom[contact], tangent[contact])
-        return forces, depth
+        push, drag = p * self.area, np.sign(self.j) * shear
+        forces = np.empty((len(a), 2))
+        forces[:, 0] = -push * sin_a - drag * cos_a
+        forces[:, 1] = push * cos_a - drag * sin_a
+        self._state = (a, bottom_x, depth, v_t)
+        if contact.any():
+            bottom = np.column_stack([bottom_x[contact], bottom_z[contact]])
+            self._remember(bottom, np.column_stack([cos_a[contact], sin_a[contact]]), self.half)
+        return forces
 
-    def _remember(self, bottom: np.ndarray, tangent: np.ndarray) -> None:
-        """Keep the deepest sinkage reached under each pressing segment's length (the rut)."""
+    def _belly(self, mbs: Any, q: np.ndarray, qt: np.ndarray) -> None:
+        """Belly cells below the snow: memory pressure on the plate's width, then the chassis load, then the rut."""
+        assert self.belly is not None
+        if self.belly.lowest_z_m(q) >= self.snow.surface_z_m:  # above the snow: no pressure, no rut to leave
+            self.belly.clear(mbs)
+            return
+        state = self.belly.cells(q, qt)
+        centres, tangents = state[0], state[2]
+        depth = self.snow.surface_z_m - centres[:, 1]
+        p = self.memory_pressure_pa(centres[:, 0], depth, self.belly.belly.width_m)
+        self.belly.apply(mbs, self.soil, p, state)
+        wet = p > 0.0
+        self._remember(centres[wet], tangents[wet], 0.5 * float(np.max(self.belly.lengths)))
+
+    def _remember(self, bottom: np.ndarray, tangent: np.ndarray, half: float) -> None:
+        """Keep the deepest sinkage reached under each pressing segment's (cell's) length (the rut)."""
         if len(bottom) == 0:
             return
-        offsets = np.arange(-self.half, self.half + 1e-12, RUT_CELL_M)
+        offsets = np.arange(-half, half + 1e-12, RUT_CELL_M)
         pts = bottom[:, None, :] + offsets[None, :, None] * tangent[:, None, :]
         depth = (self.snow.surface_z_m - pts[..., 1]).ravel()
-        cells = np.clip(((pts[..., 0] - self.x0) / RUT_CELL_M).astype(int).ravel(), 0, len(self.rut) - 1)
-        np.maximum.at(self.rut, cells, depth)
+        np.maximum.at(self.rut, self._cells(pts[..., 0].ravel()), depth)
 
     def _ski(self, q: np.ndarray, qt: np.ndarray) -> tuple[float, float]:
         """(x, z) force of the snow on the skis: Bekker pressure on the plates, compaction resistance backwards."""
@@ -216,6 +235,24 @@ class SnowGround:
 
     def totals(self) -> list[float]:
         """Track (normal, thrust, resistance) N, deepest sinkage mm, ski (lift, drag) N, contact length mm,
-        mean slip speed of the belt over the snow (m/s, rearward)."""
-        t = self.totals_now
-        return [t[0], t[1], t[2], t[3] * 1e3, t[4], t[5], t[6] * 1e3, t[7]]
+        mean slip speed of the belt over the snow (m/s, rearward); of the last update."""
+        a, bottom_x, depth, v_t = self._state
+        contact, forces, ski = self.contact, self.forces, self._ski_now
+        normal = np.column_stack([np.sin(a), -np.cos(a)])
+        pressure_x = np.sum(forces * normal, axis=1) * normal[:, 0]  # x part of the normal (pressure) load
+        xs = bottom_x[contact]
+        length = float(np.ptp(xs)) + 2 * self.half if len(xs) else 0.0
+        # slip from the flat part only: where the belt enters the snow it moves forward over it (approach)
+        ref = float(np.angle(np.mean(np.exp(1j * a[contact])))) if contact.any() else 0.0  # circular mean
+        flat = contact & (np.abs(np.sin(a - ref)) < FLAT_SIN)  # near the run's median angle (pitched run)
+        slip = float(np.mean(v_t[flat])) if flat.any() else 0.0
+        return [
+            float(np.sum(forces[:, 1])),
+            float(-np.sum(forces[:, 0] - pressure_x)),  # shear thrust, forward (-x) positive
+            float(np.sum(pressure_x)),  # compaction (normal-force) resistance of the track, +x
+            float(np.max(depth[contact], initial=0.0)) * 1e3,
+            ski[1],
+            ski[0],
+            length * 1e3,
+            slip,
+        ]

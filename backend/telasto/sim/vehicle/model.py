@@ -29,12 +29,14 @@ from telasto.sim.model import (
     _add_connections,
     _add_segments,
     _bearing_damping,
+    _coordinate_load,
     effective_law,
     stable_step_s,
 )
 from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.contacts import add_vehicle_contact
 from telasto.sim.vehicle.ground import SnowGround
+from telasto.sim.vehicle.limits import OneSidedSprings
 from telasto.sim.vehicle.placement import Placement, place_on_ground
 from telasto.sim.vehicle.road import RoadGround
 from telasto.sim.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
@@ -60,10 +62,11 @@ class VehicleModel:
     nodes: dict[str, Any]
     point_markers: dict[tuple[str, float, float], Any]
     torque_loads: tuple[Any, Any]
-    straps: list[tuple[Any, Any, Any, Any, float, float]]
+    straps: list[Any]  # tension-only limiter connectors (object indices)
     segment_bottom_markers: list[Any]
     general_contact: Any
     ground: Any = None  # RoadGround (type 2) or SnowGround (type 3): the ground loads
+    stops: dict[str, Any] = field(default_factory=dict)  # one-sided stops by name (object indices)
     notes: list[str] = field(default_factory=list)
     keep_alive: list[Any] = field(default_factory=list)
 
@@ -175,9 +178,9 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
         mbs, ts, replace(wrap, segment_poses=placement.poses(wrap.segment_poses))
     )
     keep_alive = [_add_connections(mbs, ts, settings, law, seg_markers)]
-    for node_body in segments[1]:
-        marker = mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=node_body))
-        mbs.AddLoad(eii.LoadMassProportional(markerNumber=marker, loadVector=[0.0, -ts.gravity_m_s2, 0.0]))
+    weight = ts.track.segment_mass_kg * ts.gravity_m_s2  # as coordinate loads: cheaper than mass loads
+    for node in segments[0]:
+        _coordinate_load(mbs, node, 1, -weight)
     for body in [rig.chassis, *rig.linkage]:
         b.body(body.name, body.cm, body.mass_kg, body.inertia_kgm2, ts.gravity_m_s2)
     for joint in rig.joints:
@@ -185,10 +188,13 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
             effective_mass_kg(rig, joint.body_i, joint.at), effective_mass_kg(rig, joint.body_j, joint.at)
         )
         b.bushing(b.point(joint.body_i, joint.at), b.point(joint.body_j, joint.at), light)
-    straps = _add_link_forces(mbs, rig, b)
+    one_sided = OneSidedSprings(mbs)
+    keep_alive.append(one_sided)
+    straps = _add_link_forces(mbs, rig, b, one_sided)
     wheel_markers = _add_wheels(mbs, rig, wrap, b)
     torque_loads = _add_sprocket(mbs, rig, b)
     front = _add_front(mbs, rig, b)
+    stops = _add_stops(rig, b, one_sided)
     if rig.towing_force_n > 0:  # the tow rope pulls the chassis backwards (+x), horizontally
         mbs.AddLoad(
             eii.LoadForceVector(
@@ -213,7 +219,7 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     box = travel_box(rig, settings, wrap, placement)
     gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
     if isinstance(rig.terrain, SoftSoil):
-        ground_loads: Any = SnowGround(mbs, rig, bottoms, front, box)
+        ground_loads: Any = SnowGround(mbs, rig, bottoms, front, box, b.frame(CHASSIS, rig.chassis.cm))
     else:
         ground_loads = RoadGround(mbs, rig, bottoms, front)
     mbs.Assemble()
@@ -221,14 +227,14 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
         system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
         segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,
         torque_loads=torque_loads, straps=straps, segment_bottom_markers=bottoms, general_contact=gc,
-        ground=ground_loads, notes=notes, keep_alive=keep_alive,
+        ground=ground_loads, notes=notes, keep_alive=keep_alive, stops=stops,
     )  # fmt: skip
     ground_loads.bind(model)
     return model
 
 
-def _add_link_forces(mbs: Any, rig: VehicleRig, b: _Builder) -> list[tuple[Any, Any, Any, Any, float, float]]:
-    """Spring-dampers as built-in connectors; straps (one-sided) as load pairs set in the pre-step function."""
+def _add_link_forces(mbs: Any, rig: VehicleRig, b: _Builder, one_sided: OneSidedSprings) -> list[Any]:
+    """Spring-dampers and straps (tension-only, compiled: ``limits.py``) as connectors; returns the straps."""
     straps = []
     for f in rig.forces:
         mi, mj = b.point(f.body_i, f.i_at), b.point(f.body_j, f.j_at)
@@ -242,9 +248,7 @@ def _add_link_forces(mbs: Any, rig: VehicleRig, b: _Builder) -> list[tuple[Any, 
                 )
             )
         else:
-            li = mbs.AddLoad(eii.LoadForceVector(markerNumber=mi, loadVector=[0.0, 0.0, 0.0]))
-            lj = mbs.AddLoad(eii.LoadForceVector(markerNumber=mj, loadVector=[0.0, 0.0, 0.0]))
-            straps.append((mi, mj, li, lj, f.free_length_m, f.stiffness_n_per_m))
+            straps.append(one_sided.add(mi, mj, f.stiffness_n_per_m, 0.0, f.free_length_m, "tension"))
     return straps
 
 
@@ -321,6 +325,29 @@ def _add_front(mbs: Any, rig: VehicleRig, b: _Builder) -> Any:
         )
     )
     return marker
+
+
+FRONT_STOP_LEVER_M = 0.5  # the front stops act between the ski centre and a chassis point this far above it
+
+
+def _add_stops(rig: VehicleRig, b: _Builder, one_sided: OneSidedSprings) -> dict[str, Any]:
+    """Linkage bump stops and the front travel stops as compiled one-sided springs (``limits.py``).
+
+    The front stops act along the slider (chassis z): between the ski/wheel centre and a chassis point
+    ``FRONT_STOP_LEVER_M`` above it, so the distance is the lever less the bump travel."""
+    stops = {}
+    for s in rig.stops:
+        mi, mj = b.point(s.body_i, s.i_at), b.point(s.body_j, s.j_at)
+        stops[s.name] = one_sided.add(mi, mj, s.stiffness_n_per_m, s.damping_ns_per_m, s.free_length_m, s.sense)
+    f = rig.front
+    top = b.point(CHASSIS, (f.center[0], f.center[1] + FRONT_STOP_LEVER_M))
+    ski = b.point("front", f.center)
+    k, c = f.stop_stiffness_n_per_m, f.stop_damping_ns_per_m
+    if f.bump_travel_m is not None:
+        stops["front_bump"] = one_sided.add(top, ski, k, c, FRONT_STOP_LEVER_M - f.bump_travel_m, "compression")
+    if f.rebound_travel_m is not None:
+        stops["front_rebound"] = one_sided.add(top, ski, k, c, FRONT_STOP_LEVER_M + f.rebound_travel_m, "tension")
+    return stops
 
 
 def pitch_deg(model: VehicleModel, q: np.ndarray) -> float:

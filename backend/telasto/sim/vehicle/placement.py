@@ -56,10 +56,9 @@ def ground_height_m(rig: VehicleRig, x_m: np.ndarray | float) -> np.ndarray:
     terrain = rig.terrain
     x = np.asarray(x_m, dtype=float)
     if isinstance(terrain, HardRoad) and terrain.profile:
-        px = np.array([p[0] for p in terrain.profile])
-        pz = np.array([p[1] for p in terrain.profile])
-        order = np.argsort(px)
-        return np.interp(x, px[order], pz[order])
+        from telasto.sim.vehicle.road import NUMPY_OPS, profile_height_m  # the road contact's own profile
+
+        return np.asarray(profile_height_m(terrain.profile, x, NUMPY_OPS), dtype=float)
     return np.full_like(x, terrain.surface_z_m)
 
 

@@ -1,4 +1,4 @@
-"""Per-step bookkeeping of a full-vehicle run: controller, straps, snow loads, sampling, divergence watch.
+"""Per-step bookkeeping of a full-vehicle run: controller, ground loads, sampling, divergence watch.
 
 Runs in the pre-step user function; reads the Exudyn state through a few vectorised calls. Frame: telasto side
 view (x rearward, z up); the vehicle drives towards -x, so its forward speed is -v_x of the chassis. The
@@ -15,6 +15,7 @@ import numpy as np
 
 from telasto.sim.controller import SpeedController
 from telasto.sim.vehicle.model import VehicleModel
+from telasto.sim.vehicle.poses import PoseLog
 from telasto.sim.vehicle_rig import CHASSIS
 
 SETTLE_S = 0.5  # static settle under gravity, sprocket held, before the speed ramp starts
@@ -38,6 +39,11 @@ KEYS = (
     "front_resistance_n",
     "contact_length_mm",
     "belt_slip_speed_m_s",
+    "belly_drag_n",
+    "belly_normal_n",
+    "belly_contact_mm",
+    "rear_bump_stop_n",
+    "front_stop_n",
 )
 
 
@@ -59,6 +65,7 @@ class VehicleRecorder:
         self._idx = {name: mbs.GetNodeODE2Index(node) for name, node in model.nodes.items()}
         self._springs = {f.name: f for f in model.rig.forces if f.kind == "spring_damper"}
         self._start: dict[str, float] = {}
+        self.poses = PoseLog(model)  # segment and body poses at pose_rate_hz (the 3D view)
 
     def pre_step(self, mbs: Any, t: float) -> bool:
         self.steps += 1
@@ -70,22 +77,11 @@ class VehicleRecorder:
             drive, reaction = self.model.torque_loads
             mbs.SetLoadParameter(drive, "loadVector", [0.0, 0.0, self._torque])
             mbs.SetLoadParameter(reaction, "loadVector", [0.0, 0.0, -self._torque])
-        self._straps(mbs)
         self.ground.apply(mbs, t, self.steps)
         if t + 1e-12 >= self._next_sample:
             self._next_sample += 1.0 / self.model.settings.sample_rate_hz
             return self._sample(mbs, t)
         return True
-
-    def _straps(self, mbs: Any) -> None:
-        pos = exu.OutputVariableType.Position
-        for mi, mj, li, lj, free, k in self.model.straps:
-            d = np.asarray(mbs.GetMarkerOutput(mj, pos))[:2] - np.asarray(mbs.GetMarkerOutput(mi, pos))[:2]
-            length = float(np.hypot(*d))
-            tension = k * (length - free) if length > free else 0.0
-            f = tension * d / max(length, 1e-12)
-            mbs.SetLoadParameter(li, "loadVector", [f[0], f[1], 0.0])
-            mbs.SetLoadParameter(lj, "loadVector", [-f[0], -f[1], 0.0])
 
     def _sample(self, mbs: Any, t: float) -> bool:
         q = np.asarray(mbs.systemData.GetODE2Coordinates(copy=False))
@@ -114,9 +110,29 @@ class VehicleRecorder:
                 self._spring_change_mm(mbs, "f_spring_damper"),
                 self._spring_change_mm(mbs, "r_spring_damper"),
                 *self.ground.totals(),
+                *self._belly_and_stops(mbs),
             ]
         )
+        if self.poses.due(t):
+            self.poses.record(t, q)
         return True
+
+    def _belly_and_stops(self, mbs: Any) -> list[float]:
+        """Belly drag (+x) and vertical force N and wetted length mm (type 3); the linkage bump stops' and the
+        front travel stops' forces N, compression positive (the front's rebound stop pulling: negative)."""
+        belly = getattr(self.ground, "belly", None)
+        drag, normal, wet = (0.0, 0.0, 0.0) if belly is None else belly.totals_now
+        stops, out = self.model.stops, exu.OutputVariableType
+
+        def tension(name: str) -> float:  # the force vector projected on the line i -> j
+            if name not in stops:
+                return 0.0
+            d = np.asarray(mbs.GetObjectOutput(stops[name], out.Displacement))
+            f = np.asarray(mbs.GetObjectOutput(stops[name], out.Force))
+            return float(f @ d) / max(float(np.linalg.norm(d)), 1e-12)
+
+        rear = -sum(tension(s.name) for s in self.model.rig.stops)
+        return [drag, normal, wet * 1e3, rear, -(tension("front_bump") + tension("front_rebound"))]
 
     def _max_joint_gap(self, poses: np.ndarray) -> float:
         half = 0.5 * self.model.rig.track_system.track.pitch_m

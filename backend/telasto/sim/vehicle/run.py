@@ -14,7 +14,7 @@ from typing import Any, cast
 import numpy as np
 
 from telasto.sim.recorder import window_stats
-from telasto.sim.run import ProgressCallback, SimResult, Status, _solver_type, simulation_settings
+from telasto.sim.run import ProgressCallback, SimResult, Status, simulation_settings, solve
 from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.ground import check_bearing
 from telasto.sim.vehicle.model import VehicleModel, build_vehicle, vehicle_step_s
@@ -39,8 +39,6 @@ def simulate_vehicle(
     rig: VehicleRig, settings: SimSettings, on_progress: ProgressCallback | None = None
 ) -> SimResult:
     """Build and run the vehicle; bad input raises before the run, a blow-up is a ``diverged`` result."""
-    import exudyn as exu
-
     started, cpu_started = time.perf_counter(), time.process_time()
     if isinstance(rig.terrain, SoftSoil):
         check_bearing(rig, total_mass_kg(rig) * rig.track_system.gravity_m_s2)
@@ -53,16 +51,9 @@ def simulate_vehicle(
         return recorder.pre_step(mbs, t) and progress.tick(t, recorder)
 
     model.mbs.SetPreStepUserFunction(pre_step)
-    error: str | None = None
-    exu.config.printToConsole = False
-    try:
-        # the type-1 solver settings read only .settings and .rig (for the step) of the built model
-        shim = cast(Any, SimpleNamespace(settings=settings, rig=rig.track_system))
-        exu.SolveDynamic(model.mbs, simulation_settings(shim), solverType=_solver_type(settings.integrator))
-    except Exception as exc:  # the solver reports a blown-up state as an exception: that is divergence
-        error = f"solver stopped: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
-    finally:
-        exu.config.printToConsole = True
+    # the type-1 solver settings read only .settings and .rig (for the step) of the built model
+    shim = cast(Any, SimpleNamespace(settings=settings, rig=rig.track_system))
+    error = solve(model.mbs, simulation_settings(shim), settings.integrator)
     if progress.error is not None:
         raise progress.error
     status, cause = recorder.outcome(error)
@@ -75,14 +66,16 @@ def simulate_vehicle(
         status=cast(Status, status),
         summary=summary,
         series=series,
-        pose_times_s=np.zeros(0),
-        poses=np.zeros((0, rig.track_system.track.n_segments, 3)),
+        pose_times_s=np.array(recorder.poses.times),
+        poses=recorder.poses.segment_array(),
         holder_names=[w.name for w in rig.track_system.wheels],
+        body_names=list(recorder.poses.body_names),
+        body_poses=recorder.poses.body_array(),
     )
 
 
 class _Progress:
-    """Progress callback of the job worker, with the type-1 event keys (no poses: no vehicle view yet)."""
+    """Progress callback of the job worker: the type-1 event keys, the poses with the vehicle's bodies."""
 
     def __init__(self, callback: ProgressCallback | None, settings: SimSettings, started: float) -> None:
         self.callback, self.settings, self.started = callback, settings, started
@@ -110,7 +103,7 @@ class _Progress:
             fraction=min(t / self.settings.end_time_s, 1.0),
             wall_time_s=time.perf_counter() - self.started,
             samples=samples,
-            poses={"times_s": [], "frames": []},
+            poses=recorder.poses.take_new(),
         )
         try:
             keep_going = self.callback(event)
@@ -161,13 +154,19 @@ def summarize_vehicle(
         "step_s": s.step_s, "notes": list(model.notes), "kind": rig.kind,
         "slip": slip, "flat_slip": _flat_slip(vehicle, mean("belt_slip_speed_m_s")),
         "motion_resistance_n": resistance, "towing_force_n": rig.towing_force_n,
-        "drawbar_pull_n": _drawbar(mean("ground_thrust_n"), mean("ground_resistance_n"), mean("front_resistance_n")),
+        "drawbar_pull_n": _drawbar(
+            mean("ground_thrust_n"), mean("ground_resistance_n"), mean("front_resistance_n"), mean("belly_drag_n")
+        ),
         "ground_thrust_n": mean("ground_thrust_n"), "ground_resistance_n": mean("ground_resistance_n"),
         "pitch_deg": mean("pitch_deg"), "front_travel_mm": mean("front_travel_mm"),
         "f_spring_compression_mm": mean("f_spring_mm"), "r_spring_compression_mm": mean("r_spring_mm"),
         "ground_normal_n": mean("ground_normal_n"), "max_sinkage_mm": mean("max_sinkage_mm"),
         "front_normal_n": mean("front_normal_n"), "front_resistance_n": mean("front_resistance_n"),
         "contact_length_mm": mean("contact_length_mm"),
+        "belly_drag_n": mean("belly_drag_n"), "belly_normal_n": mean("belly_normal_n"),
+        "belly_contact_mm": mean("belly_contact_mm"),
+        "max_rear_bump_stop_n": _window_max(series, window, "rear_bump_stop_n"),
+        "max_front_stop_n": _window_max(series, window, "front_stop_n"),
         "weight_n": weight, "start_pitch_deg": float(np.degrees(model.placement.pitch_rad)),
         "static_ground_normal_n": _static_normal(series, settled),
     }  # fmt: skip
@@ -194,11 +193,20 @@ def _flat_slip(vehicle_kmh: float | None, slip_speed_m_s: float | None) -> float
     return slip_speed_m_s / belt if abs(belt) > 0.1 else None
 
 
-def _drawbar(thrust: float | None, track: float | None, front: float | None) -> float | None:
-    """Net forward ground force on the vehicle (thesis eq. 14 for the whole vehicle): F - R_track - R_front."""
-    if thrust is None or track is None or front is None:
+def _drawbar(
+    thrust: float | None, track: float | None, front: float | None, belly: float | None
+) -> float | None:
+    """Net forward ground force on the vehicle (thesis eq. 14 for the whole vehicle): F - R_t - R_front - R_be."""
+    if thrust is None or track is None or front is None or belly is None:
         return None
-    return thrust - track - front
+    return thrust - track - front - belly
+
+
+def _window_max(series: dict[str, np.ndarray], window: tuple[float, float], key: str) -> float | None:
+    """Largest magnitude of ``key`` inside the window, with its sign (the stops: + bump, - rebound)."""
+    t = series["time_s"]
+    inside = series[key][(t >= window[0]) & (t <= window[1])]
+    return float(inside[np.argmax(np.abs(inside))]) if len(inside) else None
 
 
 def _static_normal(series: dict[str, np.ndarray], settled: np.ndarray) -> float | None:

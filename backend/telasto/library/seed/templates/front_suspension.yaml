@@ -46,5 +46,9 @@ parameters:
   ski_wheel_radius_mm: {value: 150.0, unit: mm, min: 20.0, max: 500.0, estimate: "validation wheel radius; ski bottoms sit ~810 mm below the origin in the road file (thesis figure 32, OFFSET Z = -0.81 m)"}
   ski_contact_length_mm: {value: 800.0, unit: mm, min: 100.0, max: 2000.0, estimate: "running length of a trail ski's keel in contact with the snow (type 3); the thesis gives no ski geometry"}
   ski_width_mm: {value: 160.0, unit: mm, min: 50.0, max: 400.0, estimate: "width of one trail ski's running surface (type 3); the thesis gives no ski geometry"}
+  ski_bump_travel_mm: {value: 230.0, unit: mm, min: 1.0, max: 400.0, estimate: "ski travel from full extension to full bump of a trail sled's double-wishbone front, ~9 in; the thesis gives no travel"}
+  ski_rebound_travel_mm: {value: 0.0, unit: mm, min: 0.0, max: 200.0, estimate: "the design position is the shock's full extension: there the seeded shock (486 mm between its hardpoints) is longer than its free length (470 mm), so its coil carries no load (preload 0) and cannot extend further"}
+  travel_stop_stiffness_n_per_m: {value: 500000.0, unit: N/m, min: 0.0, max: 1.0e8, estimate: "rubber bump and top-out stops of both sides at the ski, order of magnitude (as the rear bump stop)"}
+  travel_stop_damping_ns_per_m: {value: 2000.0, unit: N*s/m, min: 0.0, max: 1.0e6, estimate: "about 0.3 of critical for the 20 kg front on the stop stiffness, so a stop contact does not ring"}
 mounts:
   chassis: {direction: input, description: "the tunnel/bulkhead the arms hang from"}

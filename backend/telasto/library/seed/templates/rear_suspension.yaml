@@ -83,7 +83,7 @@ force_elements:
   f_spring_damper: {type: spring_damper, part_i: f_arm, part_j: rails, i_at: hps_f_damper_u, j_at: hps_f_damper_l, stiffness: f_spring_stiffness_n_per_m, damping: f_damping_ns_per_m, free_length: f_spring_free_length_mm}
   r_spring_damper: {type: spring_damper, part_i: r_arm, part_j: rails, i_at: hps_r_damper_u, j_at: hps_r_damper_l, stiffness: r_spring_stiffness_n_per_m, damping: r_damping_ns_per_m, free_length: r_spring_free_length_mm}
   f_limiter_strap: {type: bump_stop, part_i: chassis, part_j: rails, i_at: hps_f_rope_u, j_at: hps_f_rope_l, stiffness: bump_stop_stiffness_n_per_m, free_length: f_strap_length_mm}
-  r_bump_stop: {type: bump_stop, part_i: r_arm, part_j: r_swing, i_at: hps_r_arm_bumpstop, j_at: hps_r_swing_bumpstop, stiffness: bump_stop_stiffness_n_per_m}
+  r_bump_stop: {type: bump_stop, part_i: r_arm, part_j: r_swing, i_at: hps_r_arm_bumpstop, j_at: hps_r_swing_bumpstop, stiffness: bump_stop_stiffness_n_per_m, free_length: r_bump_stop_clearance_mm}
   tensioner_spring: {type: spring_damper, part_i: tensioner, part_j: rails, i_at: hpl_tensioner, j_at: hps_r_tensioner, stiffness: tensioner_stiffness_n_per_m, damping: tensioner_damping_ns_per_m}
 contacts:
   rails_track: {part_i: rails, part_j: track, material: steel-clip-on-uhmwpe}
@@ -107,6 +107,7 @@ parameters:
   r_damping_ns_per_m: {value: 3000.0, unit: N*s/m, min: 0.0, max: 1.0e5, estimate: "rear shock damping, order of magnitude"}
   r_spring_free_length_mm: {value: 520.0, unit: mm, min: 10.0, max: 2000.0, estimate: "slightly longer than the hardpoint distance ~480 mm (preload)"}
   f_strap_length_mm: {value: 290.0, unit: mm, min: 10.0, max: 2000.0, estimate: "limiter strap slightly longer than the hardpoint distance 200 mm plus travel"}
+  r_bump_stop_clearance_mm: {value: 20.0, unit: mm, min: 0.0, max: 100.0, estimate: "free gap before the rubber block bites, measured along the rear swing's turn about the rear arm at the stop point (49 mm from their joint: 20 mm = 23 deg). Attachment 2 puts the two stop points at the same place (hps_r_arm_bumpstop = hps_r_swing_bumpstop) and prints no clearance; 0 would make the stop push in normal running (measured: ~1.5 kN while driving at 10 km/h on snow), so the design position is not full bump"}
   bump_stop_stiffness_n_per_m: {value: 500000.0, unit: N/m, min: 0.0, max: 1.0e8, estimate: "rubber bump stop, order of magnitude"}
   tensioner_stiffness_n_per_m: {value: 100000.0, unit: N/m, min: 1.0, max: 1.0e8, estimate: "the real adjuster is a bolt; a stiff spring lets the simulation set the tension"}
   tensioner_damping_ns_per_m: {value: 2000.0, unit: N*s/m, min: 0.0, max: 1.0e6, estimate: "damps the tensioner mode; order of magnitude"}

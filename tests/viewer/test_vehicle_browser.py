@@ -1,0 +1,71 @@
+"""A full-vehicle run in the 3D view, in a real browser, against the stand-in API (fake_api.py).
+
+The run is real: 1 s of the seeded thesis sled on the road (~3 CPU s), its progress events replayed as the
+job's event stream. Screenshots land in test-artifacts/ (vehicle_run_*.png).
+"""
+
+from __future__ import annotations
+
+import time
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import pytest
+from browser_tools import VIEWPORT, changed_pixels, chromium, free_port, screenshot, wait_for_canvas
+from fake_api import VEHICLE_JOB, FakeApi, ServerThread, vehicle_run
+from telasto.api.routers import pages
+from telasto.config import Settings
+from telasto.library.to_vehicle import seed_vehicle_rig
+from telasto.sim.settings import SimSettings
+from telasto.viewer import server as viewer_server
+from telasto.viewer.wrap import wrap_for_view
+from viewer_rigs import make_rig
+
+pytestmark = pytest.mark.e2e
+CANVAS = (0, 0, 880, 800)  # the 3D canvas left of the panel
+
+
+@dataclass
+class Stack:
+    base_url: str
+    api: FakeApi
+
+
+@pytest.fixture(scope="module")
+def stack() -> Iterator[Stack]:
+    rig = make_rig(assembly_name="demo")
+    settings = SimSettings(speed_kmh=20.0, end_time_s=1.0, window_s=(0.8, 1.0))
+    api = FakeApi(rig, wrap_for_view(rig).poses, vehicle=vehicle_run(seed_vehicle_rig("thesis-sled"), settings))
+    api.app.include_router(pages.router)
+    port = free_port()
+    app_settings = Settings(host="127.0.0.1", port=port, viewer_port=free_port())
+    handle = viewer_server.start(app_settings)
+    api.app.state.viewer, api.app.state.settings = handle, app_settings
+    server = ServerThread(api.app, port)
+    server.start()
+    try:
+        yield Stack(f"http://127.0.0.1:{port}", api)
+    finally:
+        server.stop()
+        handle.stop()
+
+
+def test_a_vehicle_run_is_drawn_and_replays(stack: Stack) -> None:
+    with chromium() as browser:
+        page = browser.new_page(viewport=VIEWPORT)  # type: ignore[attr-defined]
+        page.set_default_timeout(90000)  # software WebGL on a shared 2-core machine is slow
+        page.goto(f"{stack.base_url}/viewer/job/{VEHICLE_JOB}/")
+        wait_for_canvas(page)
+        page.get_by_text("Follow vehicle").wait_for()
+        page.get_by_text("succeeded", exact=False).first.wait_for()
+        time.sleep(6.0)  # SwiftShader needs a moment for the first frames (and viser fades the scene in)
+        with_track = screenshot(page, "vehicle_run_with_track")
+        page.get_by_role("checkbox").first.click()  # "Show track"
+        time.sleep(2.0)
+        without_track = screenshot(page, "vehicle_run_without_track")
+        assert changed_pixels(with_track, without_track, box=CANVAS) > 2000  # the belt round the suspension
+        page.get_by_role("checkbox").first.click()
+        page.get_by_role("button", name="Play").click()
+        time.sleep(0.4)
+        playing = screenshot(page, "vehicle_run_playing")
+        assert changed_pixels(with_track, playing, box=CANVAS) > 50  # the settling sled moves
