@@ -68,11 +68,9 @@ def add_vehicle_contact(
 def _add_rail_strips(
     gc: Any, rig: VehicleRig, wrap: TrackWrap, rails_marker: Any, rails_cm: np.ndarray, r_j: float
 ) -> None:
-    """Sliding surface and clip guide in the rails' body frame (nominal geometry minus the rails' cm).
-
-    Open problem (docs/vehicle.md): with these moving triangles the measured ground reaction of the resting
-    vehicle falls ~1.5 kN short of its weight; a row of rail spheres instead collides with the support wheels.
-    """
+    """Sliding surface and clip guide in the rails' body frame (nominal geometry minus the rails' cm); moving
+    triangles (``staticTriangles=False``): they follow the rails body every step. (A row of rail spheres
+    instead collides with the support wheels.)"""
     ts = rig.track_system
     lin = ct.linear_contact(ts.rail.contact)
     k = ct.holder_sphere_stiffness(lin.stiffness_n_per_m)
