@@ -48,6 +48,21 @@ def _isolated_storage(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path
     get_settings.cache_clear()
 
 
+@pytest.fixture
+def embedded_url(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[str]:
+    """Embedded mode in a fresh folder: the SQLite URL under ``tmp_path`` (nothing created yet), storage there,
+    no queue URL (so the queue is a SqliteHuey file there); the settings cache is cleared around the test."""
+    from telasto.config import get_settings
+
+    url = f"sqlite:///{tmp_path / 'telasto.db'}"
+    monkeypatch.setenv("TELASTO_STORAGE_DIR", str(tmp_path))
+    monkeypatch.setenv("TELASTO_DATABASE_URL", url)
+    monkeypatch.delenv("TELASTO_QUEUE_URL", raising=False)
+    get_settings.cache_clear()
+    yield url
+    get_settings.cache_clear()
+
+
 @pytest.fixture(scope="session")
 def _migrated_sqlite_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """One SQLite file migrated to head; each test gets a copy (migrating per test would be slow)."""

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import uuid
 from collections.abc import Iterator
-from pathlib import Path
 
 import pytest
 from sqlalchemy import create_engine, text
@@ -29,16 +28,10 @@ def create_job_tables(url: str) -> None:
 
 
 @pytest.fixture
-def jobs_settings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Settings]:
-    """Embedded mode in a fresh folder: SQLite database and SqliteHuey queue under ``tmp_path``."""
-    url = f"sqlite:///{tmp_path / 'telasto.db'}"
-    monkeypatch.setenv("TELASTO_STORAGE_DIR", str(tmp_path))
-    monkeypatch.setenv("TELASTO_DATABASE_URL", url)
-    monkeypatch.delenv("TELASTO_QUEUE_URL", raising=False)
-    get_settings.cache_clear()
-    create_job_tables(url)
-    yield get_settings()
-    get_settings.cache_clear()
+def jobs_settings(embedded_url: str) -> Settings:
+    """Embedded mode in a fresh folder (``embedded_url``) with only the job tables."""
+    create_job_tables(embedded_url)
+    return get_settings()
 
 
 @pytest.fixture

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
-from pathlib import Path
-
 import pytest
 from sqlalchemy.orm import Session, sessionmaker
 from telasto.config import Settings, get_settings
@@ -15,17 +12,12 @@ from telasto_jobs.queue import JobQueue, make_queue
 
 
 @pytest.fixture
-def study_settings(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Iterator[Settings]:
-    url = f"sqlite:///{tmp_path / 'telasto.db'}"
-    monkeypatch.setenv("TELASTO_STORAGE_DIR", str(tmp_path))
-    monkeypatch.setenv("TELASTO_DATABASE_URL", url)
-    monkeypatch.delenv("TELASTO_QUEUE_URL", raising=False)
-    get_settings.cache_clear()
-    upgrade_database(url)
-    with make_session_factory(url)() as session:
+def study_settings(embedded_url: str) -> Settings:
+    """Embedded mode in a fresh folder (``embedded_url``), migrated and seeded."""
+    upgrade_database(embedded_url)
+    with make_session_factory(embedded_url)() as session:
         ensure_seeded(session)
-    yield get_settings()
-    get_settings.cache_clear()
+    return get_settings()
 
 
 @pytest.fixture
