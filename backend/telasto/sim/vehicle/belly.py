@@ -97,6 +97,7 @@ class BellyContact:
         self.force = mbs.AddLoad(eii.LoadForceVector(markerNumber=chassis_marker, loadVector=[0.0, 0.0, 0.0]))
         self.torque = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=chassis_marker, loadVector=[0.0, 0.0, 0.0]))
         self.totals_now = [0.0, 0.0, 0.0]  # drag (+x) N, vertical N, contact length m
+        self._loaded = False  # the chassis carries a (non-zero) belly load
         self.last_forces = np.zeros((len(self.lengths), 2))
         self._node = 0
         self._cm0 = np.zeros(2)
@@ -114,10 +115,11 @@ class BellyContact:
 
     def clear(self, mbs: Any) -> None:
         """No cell below the snow: no load (set once when the belly leaves the snow)."""
-        if np.any(self.last_forces):
+        if self._loaded:
             mbs.SetLoadParameter(self.force, "loadVector", [0.0, 0.0, 0.0])
             mbs.SetLoadParameter(self.torque, "loadVector", [0.0, 0.0, 0.0])
             self.last_forces = np.zeros_like(self.last_forces)
+            self._loaded = False
         self.totals_now = [0.0, 0.0, 0.0]
 
     def cells(self, q: np.ndarray, qt: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
@@ -141,6 +143,7 @@ class BellyContact:
         if np.any(forces != self.last_forces):
             mbs.SetLoadParameter(self.force, "loadVector", [float(total[0]), float(total[1]), 0.0])
             mbs.SetLoadParameter(self.torque, "loadVector", [0.0, 0.0, moment])
+            self._loaded = True
         self.last_forces = forces
         wet = pressure_pa > 0.0
         self.totals_now = [float(total[0]), float(total[1]), float(np.sum(self.lengths[wet]))]

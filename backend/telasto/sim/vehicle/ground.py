@@ -221,17 +221,15 @@ class SnowGround:
         f, s = self.rig.front, self.soil
         if f.kind != "skis":
             return 0.0, 0.0
-        z = self._front_ref[1] + q[self._front + 1] - f.radius_m
+        z = self._front_ref[1] + float(q[self._front + 1]) - f.radius_m
         depth = max(self.snow.surface_z_m - z, 0.0)
-        lift = (
-            f.count
-            * f.ski_width_m
-            * f.ski_length_m
-            * float(self.pressure_pa(np.array([depth]), f.ski_width_m)[0])
-        )
+        if depth == 0.0:  # skis above the snow (plain floats: this runs at the update rate)
+            return 0.0, 0.0
+        pressure = float(relations.bekker_pressure_pa(depth, f.ski_width_m, s.n, s.kc, s.kphi))
+        lift = f.count * f.ski_width_m * f.ski_length_m * pressure
         drag = f.count * float(relations.compaction_resistance_n(depth, f.ski_width_m, s.n, s.kc, s.kphi))
         # opposes the ski's motion; regularised over 0.1 m/s so a standing sled sees no chattering drag
-        return drag * float(np.clip(-qt[self._front] / 0.1, -1.0, 1.0)), lift
+        return drag * min(max(-float(qt[self._front]) / 0.1, -1.0), 1.0), lift
 
     def totals(self) -> list[float]:
         """Track (normal, thrust, resistance) N, deepest sinkage mm, ski (lift, drag) N, contact length mm,
