@@ -1,15 +1,17 @@
-// uPlot wrapper: a line chart sized to its container with a numeric (not time) x axis.
-const COLORS = ["#2f6fde", "#e0712c", "#2aa876", "#9b59b6", "#c0392b", "#16a2b8"];
+// uPlot wrapper: a line chart sized to its container with a numeric (not time) x axis; a series with
+// `scale: "y2"` is drawn against a second axis on the right (labelled `y2Label`).
+export const COLORS = ["#2f6fde", "#e0712c", "#2aa876", "#9b59b6", "#c0392b", "#16a2b8"];
 
-export function lineChart(container, { xLabel, yLabel, series, height = 230 }) {
+export function lineChart(container, { xLabel, yLabel, y2Label, series, height = 230 }) {
   container.replaceChildren();
   const width = Math.max(container.clientWidth || 480, 280);
   const opts = {
     width, height,
     scales: { x: { time: false } },
-    axes: [{ label: xLabel }, { label: yLabel }],
+    axes: [{ label: xLabel }, { label: yLabel },
+      ...(series.some((s) => s.scale === "y2") ? [{ label: y2Label, scale: "y2", side: 1, grid: { show: false } }] : [])],
     series: [{ label: xLabel }, ...series.map((s, i) => ({
-      label: s.label, stroke: s.color || COLORS[i % COLORS.length], width: s.width || 1.5,
+      label: s.label, stroke: s.color || COLORS[i % COLORS.length], width: s.width || 1.5, scale: s.scale || "y",
       spanGaps: s.spanGaps ?? false, dash: s.dash, points: { show: s.points ?? false },
     }))],
     legend: { live: true },

@@ -2,10 +2,13 @@
 import { api, el, fmt, fmtTime, badge, metric } from "./api.js";
 import { FINAL_STATES, applyEvent, newRecord, parseCsv, thin, windowMean } from "./logic.js";
 import { lineChart } from "./plot.js";
+import { renderVehicle, showVehiclePending } from "./run_vehicle.js";
+import { isVehicleRun } from "./vehicle_logic.js";
 
 const jobId = document.getElementById("run-id").textContent.trim();
 const record = newRecord();
 let job = null, charts = null, source = null, drawPending = false;
+let sawBodies = false, columns = null; // a vehicle run's poses carry bodies; the results CSV, read once
 
 function ensureCharts() {
   if (charts || !window.uPlot) return charts;
@@ -60,6 +63,12 @@ function renderState() {
   if (job?.error) document.getElementById("run-error").textContent = `${job.state}: ${typeof job.error === "string" ? job.error : JSON.stringify(job.error)}`;
 }
 
+/** A running run whose poses carry bodies is a full-vehicle run: its section shows, filled once it ends. */
+function noteVehicle() {
+  sawBodies = true;
+  showVehiclePending();
+}
+
 function follow() {
   source = new EventSource(`/api/jobs/${jobId}/events?after=${record.lastSeq}`);
   // The server names each event by its kind (event: samples ...); unnamed events arrive as "message".
@@ -67,6 +76,7 @@ function follow() {
     const event = JSON.parse(message.data);
     if (!applyEvent(record, event)) return;
     if (event.kind === "samples") scheduleDraw();
+    if (event.kind === "poses" && !sawBodies && event.data?.body_names?.length) noteVehicle();
     if (event.kind === "state" || event.kind === "progress") renderState();
     if (event.kind === "state" && FINAL_STATES.has(event.data?.state)) finish();
   };
@@ -81,7 +91,14 @@ function follow() {
 async function finish() {
   source?.close();
   await refreshJob();
-  if (!record.series.time_s.length && (job.state === "succeeded" || job.state === "diverged")) await loadCsv();
+  const ended = job?.state === "succeeded" || job?.state === "diverged";
+  const summary = record.summary || job?.summary;
+  const vehicle = isVehicleRun(summary, sawBodies);
+  if (ended && (vehicle || !record.series.time_s.length)) columns ??= await loadCsv();
+  if (columns && !record.series.time_s.length) {
+    for (const name of Object.keys(record.series)) record.series[name] = columns[name] || [];
+  }
+  if (vehicle) renderVehicle(summary, columns, windowOf());
   renderState();
   scheduleDraw();
 }
@@ -89,9 +106,8 @@ async function finish() {
 async function loadCsv() {
   try {
     const response = await api(`/api/jobs/${jobId}/results.csv`, { raw: true });
-    const cols = parseCsv(await response.text());
-    for (const name of Object.keys(record.series)) record.series[name] = cols[name] || [];
-  } catch { /* the plots stay as streamed */ }
+    return parseCsv(await response.text());
+  } catch { return null; /* the plots stay as streamed */ }
 }
 
 async function refreshJob() {

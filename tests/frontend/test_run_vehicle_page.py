@@ -1,0 +1,64 @@
+"""The run page's "Vehicle" section without a browser: its markup, its module, its keys, its node tests."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+from fastapi import FastAPI
+from fastapi.testclient import TestClient
+from telasto.api.routers import pages
+
+HERE = Path(__file__).resolve().parent
+JS = Path(pages.STATIC_DIR) / "js"
+CONTRACTS = Path(__file__).resolve().parents[2] / "docs" / "CONTRACTS.md"
+
+
+@pytest.fixture
+def client() -> TestClient:
+    app = FastAPI()
+    app.include_router(pages.router)
+    return TestClient(app)
+
+
+def test_the_run_page_has_a_hidden_vehicle_section_its_module_fills(client: TestClient) -> None:
+    html = client.get("/runs/42").text
+    section = re.search(r'<section class="vehicle" id="vehicle"[^>]*>', html)
+    assert section is not None and " hidden" in section.group(0)  # shown by the page only for type 2/3
+    for part in ('id="vehicle-cards"', 'id="vehicle-plots"', 'id="vehicle-note"', ">Vehicle</h2>"):
+        assert part in html
+    run_js = (JS / "run.js").read_text(encoding="utf-8")
+    assert 'from "./run_vehicle.js"' in run_js and "isVehicleRun(" in run_js
+    assert client.get("/static/js/run_vehicle.js").status_code == 200
+    assert client.get("/static/js/vehicle_logic.js").status_code == 200
+
+
+def test_the_plotted_keys_are_series_of_a_vehicle_run() -> None:
+    from telasto.sim.vehicle.recorder import KEYS
+
+    logic = (JS / "vehicle_logic.js").read_text(encoding="utf-8")
+    plotted = set(re.findall(r'key: "(\w+)"', logic))
+    assert len(plotted) >= 9, plotted
+    assert plotted <= set(KEYS), plotted - set(KEYS)
+
+
+def test_the_summary_keys_the_cards_read_are_in_the_contract() -> None:
+    logic = (JS / "vehicle_logic.js").read_text(encoding="utf-8")
+    read = set(re.findall(r"\bs\.(\w+)", logic)) - {"kind", "mean_speed_kmh", "start_pitch_deg"}
+    contract = CONTRACTS.read_text(encoding="utf-8")
+    assert len(read) >= 15, read
+    assert not [key for key in read if key not in contract], read
+
+
+def test_vehicle_logic_passes_node_tests() -> None:
+    node = shutil.which("node")
+    if node is None:
+        pytest.skip("node is not installed")
+    result = subprocess.run(
+        [node, "--test", str(HERE / "vehicle_logic.test.mjs")], capture_output=True, text=True, timeout=60
+    )
+    assert result.returncode == 0, result.stdout + result.stderr
+    assert "# fail 0" in result.stdout
