@@ -161,7 +161,10 @@ def travel_box(
 
 
 def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
-    """Wrap, place on the ground and build the assembled model (bad input raises before the build)."""
+    """Wrap, place on the ground and build the assembled model (bad input raises before the build).
+
+    Order: the track (segments, connections, weights), the vehicle's bodies and force elements, then the
+    contacts and the ground, assemble."""
     ts = rig.track_system
     wrap = wrap_track(ts)
     phase = ct.tooth_phase_rad(wrap, ts)
@@ -181,15 +184,63 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     weight = ts.track.segment_mass_kg * ts.gravity_m_s2  # as coordinate loads: cheaper than mass loads
     for node in segments[0]:
         _coordinate_load(mbs, node, 1, -weight)
+    parts = _add_vehicle_parts(mbs, rig, wrap, b)
+    keep_alive.append(parts.one_sided)
+    half_belt = 0.5 * ts.track.thickness_m
+    bottoms = [
+        mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[0.0, -half_belt, 0.0]))
+        for body in segments[1]
+    ]
+    handles = {
+        "segments": seg_markers,
+        "wheels": parts.wheel_markers,
+        "sprocket": b.frame("sprocket", ts.sprocket.center),
+        "rails": b.frame(rig.rail_body, b.cms[rig.rail_body]),
+        "rails_cm": b.cms[rig.rail_body],
+        "rails_body": b.bodies[rig.rail_body],
+        "front": parts.front,
+        "ground": mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0])),
+    }
+    box = travel_box(rig, settings, wrap, placement)
+    gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
+    if isinstance(rig.terrain, SoftSoil):
+        ground_loads: Any = SnowGround(mbs, rig, bottoms, parts.front, box, b.frame(CHASSIS, rig.chassis.cm))
+    else:
+        ground_loads = RoadGround(mbs, rig, bottoms, parts.front)
+    mbs.Assemble()
+    model = VehicleModel(
+        system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
+        segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,
+        torque_loads=parts.torque_loads, straps=parts.straps, segment_bottom_markers=bottoms, general_contact=gc,
+        ground=ground_loads, notes=notes, keep_alive=keep_alive, stops=parts.stops,
+    )  # fmt: skip
+    ground_loads.bind(model)
+    return model
+
+
+@dataclass
+class _Parts:
+    """What ``build_vehicle`` needs back from the vehicle's bodies and force elements."""
+
+    one_sided: OneSidedSprings  # the compiled one-sided laws (keep alive)
+    straps: list[Any]
+    stops: dict[str, Any]
+    wheel_markers: dict[str, Any]
+    torque_loads: tuple[Any, Any]
+    front: Any
+
+
+def _add_vehicle_parts(mbs: Any, rig: VehicleRig, wrap: TrackWrap, b: _Builder) -> _Parts:
+    """Chassis and linkage bodies, their joints, springs, straps, wheels, sprocket, front, stops and the tow."""
+    gravity = rig.track_system.gravity_m_s2
     for body in [rig.chassis, *rig.linkage]:
-        b.body(body.name, body.cm, body.mass_kg, body.inertia_kgm2, ts.gravity_m_s2)
+        b.body(body.name, body.cm, body.mass_kg, body.inertia_kgm2, gravity)
     for joint in rig.joints:
         light = min(
             effective_mass_kg(rig, joint.body_i, joint.at), effective_mass_kg(rig, joint.body_j, joint.at)
         )
         b.bushing(b.point(joint.body_i, joint.at), b.point(joint.body_j, joint.at), light)
     one_sided = OneSidedSprings(mbs)
-    keep_alive.append(one_sided)
     straps = _add_link_forces(mbs, rig, b, one_sided)
     wheel_markers = _add_wheels(mbs, rig, wrap, b)
     torque_loads = _add_sprocket(mbs, rig, b)
@@ -201,36 +252,7 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
                 markerNumber=b.frame(CHASSIS, rig.chassis.cm), loadVector=[rig.towing_force_n, 0.0, 0.0]
             )
         )
-    half_belt = 0.5 * ts.track.thickness_m
-    bottoms = [
-        mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=body, localPosition=[0.0, -half_belt, 0.0]))
-        for body in segments[1]
-    ]
-    handles = {
-        "segments": seg_markers,
-        "wheels": wheel_markers,
-        "sprocket": b.frame("sprocket", ts.sprocket.center),
-        "rails": b.frame(rig.rail_body, b.cms[rig.rail_body]),
-        "rails_cm": b.cms[rig.rail_body],
-        "rails_body": b.bodies[rig.rail_body],
-        "front": front,
-        "ground": mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0])),
-    }
-    box = travel_box(rig, settings, wrap, placement)
-    gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
-    if isinstance(rig.terrain, SoftSoil):
-        ground_loads: Any = SnowGround(mbs, rig, bottoms, front, box, b.frame(CHASSIS, rig.chassis.cm))
-    else:
-        ground_loads = RoadGround(mbs, rig, bottoms, front)
-    mbs.Assemble()
-    model = VehicleModel(
-        system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
-        segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,
-        torque_loads=torque_loads, straps=straps, segment_bottom_markers=bottoms, general_contact=gc,
-        ground=ground_loads, notes=notes, keep_alive=keep_alive, stops=stops,
-    )  # fmt: skip
-    ground_loads.bind(model)
-    return model
+    return _Parts(one_sided, straps, stops, wheel_markers, torque_loads, front)
 
 
 def _add_link_forces(mbs: Any, rig: VehicleRig, b: _Builder, one_sided: OneSidedSprings) -> list[Any]:
