@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from telasto.sim.rig import ContactParams
 from telasto.sim.vehicle.limits import OneSidedSprings, one_sided_force_n
-from telasto.sim.vehicle.road import NUMPY_OPS, RoadLaw, _segment_function, profile_height_m
+from telasto.sim.vehicle.road import NUMPY_OPS, RoadLaw, _segment_function, _wheel_function, profile_height_m
 
 G = 9.81
 ASPHALT = ContactParams(  # the seeded .spf road values (thesis figure 33)
@@ -161,3 +161,59 @@ def test_a_compression_stop_holds_a_mass_above_it() -> None:
     _solve(mbs, 0.5, 1e-4)
     z = float(mbs.GetNodeOutput(node, exu.OutputVariableType.Position)[1])
     assert 0.1 - z == pytest.approx(2.0 * G / 4000.0, rel=1e-3)
+
+
+def test_the_compiled_front_wheel_sees_its_spin_and_gets_the_friction_moment() -> None:
+    """Rigid-body connector to a wheel of radius R: the law at the lowest point with its velocity v + omega x r
+    = (v_x + omega R, v_z), the force at the centre and the moment R F_x about it."""
+    radius = 0.15
+    law = RoadLaw(ASPHALT, 0.0, ())
+    rig = SimpleNamespace(front=SimpleNamespace(radius_m=radius))
+    for vx, omega in ((2.0, -13.0), (2.0, -13.4), (0.0, 0.5), (-1.0, 3.0)):  # rolling, near it, spinning
+        _, mbs, _ = _system()
+        ground_frame = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=0, localPosition=[0.0, 0.0, 0.0]))
+        node = mbs.AddNode(
+            eii.NodeRigidBody2D(referenceCoordinates=[0.0, radius - 0.002, 0.0], initialVelocities=[vx, 0.0, omega])
+        )
+        body = mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=10.0, inertia=0.1))
+        wheel = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
+        function = _wheel_function(mbs, law, rig)  # type: ignore[arg-type]
+        connector = mbs.AddObject(
+            eii.ObjectConnectorRigidBodySpringDamper(
+                markerNumbers=[ground_frame, wheel], springForceTorqueUserFunction=function
+            )
+        )
+        mbs.Assemble()
+        force = -np.asarray(mbs.GetObjectOutput(connector, exu.OutputVariableType.ForceLocal))[:2]
+        torque = -float(mbs.GetObjectOutput(connector, exu.OutputVariableType.TorqueLocal)[2])
+        fx, fz = law.force(np.array([0.0]), np.array([-0.002]), np.array([vx + omega * radius]), np.zeros(1), NUMPY_OPS)
+        assert force == pytest.approx([fx[0], fz[0]], rel=1e-9, abs=1e-9)
+        assert fz[0] == pytest.approx(ASPHALT.stiffness_n_per_m * 0.002)
+        assert torque == pytest.approx(radius * fx[0], rel=1e-9, abs=1e-9)
+
+
+def test_a_sliding_front_wheel_spins_up_until_it_rolls() -> None:
+    """Dynamics (the connector's sign conventions): a wheel set down sliding at 2 m/s without spin is braked by
+    friction and spun up clockwise until v_x + omega R ~ 0 (rolling), resting at pen = m g / k."""
+    radius, mass = 0.15, 10.0
+    law = RoadLaw(ASPHALT, 0.0, ())
+    _, mbs, _ = _system()
+    ground_frame = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=0, localPosition=[0.0, 0.0, 0.0]))
+    z0 = radius - mass * G / ASPHALT.stiffness_n_per_m
+    node = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[0.0, z0, 0.0], initialVelocities=[2.0, 0.0, 0.0]))
+    body = mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=mass, inertia=0.1))
+    weight = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=1))
+    mbs.AddLoad(eii.LoadCoordinate(markerNumber=weight, load=-mass * G))
+    wheel = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=body, localPosition=[0.0, 0.0, 0.0]))
+    function = _wheel_function(mbs, law, SimpleNamespace(front=SimpleNamespace(radius_m=radius)))  # type: ignore[arg-type]
+    mbs.AddObject(
+        eii.ObjectConnectorRigidBodySpringDamper(
+            markerNumbers=[ground_frame, wheel], springForceTorqueUserFunction=function
+        )
+    )
+    _solve(mbs, 0.3)
+    vx = float(mbs.GetNodeOutput(node, exu.OutputVariableType.Velocity)[0])
+    omega = float(mbs.GetNodeOutput(node, exu.OutputVariableType.AngularVelocity)[2])
+    assert 0.5 < vx < 2.0 - 0.01  # braked
+    assert omega < 0.0 and abs(vx + omega * radius) < ASPHALT.stiction_velocity_m_s  # rolling forward (+x)
+    assert mbs.GetNodeOutput(node, exu.OutputVariableType.Position)[1] == pytest.approx(z0, abs=2e-5)
