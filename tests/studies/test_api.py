@@ -116,6 +116,25 @@ def test_example_study_is_accepted(api: tuple[TestClient, Engine]) -> None:
     assert client.get("/api/materials/steel-clip-on-ptfe-uhmwpe").status_code == 200
 
 
+def test_a_full_vehicle_study_is_accepted_and_its_wrap_checked(api: tuple[TestClient, Engine]) -> None:
+    """A type-2 base (thesis-sled): variants resolve into vehicle rigs whose track system must wrap; a rear idler
+    too big for the tensioner's travel is refused before anything is queued (the same check as for type 1)."""
+    client, engine = api
+    softer = {"name": "softer-front", "changes": {"front_suspension.ski_bump_travel_mm": 200.0}}
+    vehicle = {**SMALL, "name": "vehicle", "base": {"assembly": "thesis-sled"}, "speeds_kmh": [20]}
+    vehicle["variants"] = [softer]
+    created = client.post("/api/studies", json=vehicle)
+    assert created.status_code == 201, created.text
+    assert created.json()["progress"]["total"] == 2
+    huge = {"name": "huge-idler", "changes": {"rear_suspension.r_wheel_radius_mm": 160.0}}
+    too_big = {**vehicle, "name": "vehicle-bad", "variants": [huge]}
+    refused = client.post("/api/studies", json=too_big)
+    assert refused.status_code == 422 and "huge-idler" in str(refused.json()["detail"])
+    assert "cannot be wrapped" in str(refused.json()["detail"])
+    with session_factory(engine)() as session:
+        assert interface.list_jobs(session)[1] == 2  # only the accepted study's runs
+
+
 MEASURED = "time_s,speed_kmh,torque_nm\n" + "".join(f"{t / 10},{25.0},{4.0 + (t % 2) * 0.4}\n" for t in range(100))
 
 

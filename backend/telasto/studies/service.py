@@ -134,12 +134,17 @@ def _check_runnable(
 
 
 def _check_wrap(rig_data: dict[str, Any]) -> None:
-    """The track must wrap the variant's wheels (the worker would fail on it otherwise); ValueError if not."""
-    from telasto.sim.rig import Type1Rig
+    """The track must wrap the variant's wheels (the worker would fail on it otherwise); ValueError if not.
+
+    A full-vehicle rig (type 2/3) wraps its track system, as the worker does."""
+    from telasto_jobs.runner import build_rig
+
+    from telasto.sim.vehicle_rig import VehicleRig
     from telasto.sim.wrapper import wrap_track
 
+    rig = build_rig(rig_data)
     try:
-        wrap_track(Type1Rig.model_validate(rig_data))
+        wrap_track(rig.track_system if isinstance(rig, VehicleRig) else rig)
     except ValueError as exc:
         raise ValueError(f"the track cannot be wrapped: {exc}") from exc
 
