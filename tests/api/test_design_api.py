@@ -10,6 +10,7 @@ import yaml
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 from telasto.library.to_rig import thesis_type1_rig
+from telasto.library.to_vehicle import seed_vehicle_rig
 
 
 @pytest.fixture
@@ -100,6 +101,16 @@ def test_rig_endpoint(api: TestClient) -> None:
     wrong_rig = api.get("/api/assemblies/thesis-sled/rig")
     assert wrong_rig.status_code == 422 and _paths(wrong_rig) == ["test_rig"]
     assert api.get("/api/assemblies/none/rig").status_code == 404
+
+
+def test_vehicle_rig_endpoint(api: TestClient) -> None:
+    """A type-2 assembly's full-vehicle rig (what a job runs and the 3D view draws); type 1 is a 422."""
+    rig = api.get("/api/assemblies/thesis-sled/vehicle-rig")
+    assert rig.status_code == 200, rig.text
+    assert rig.json() == json.loads(seed_vehicle_rig("thesis-sled").model_dump_json())
+    wrong = api.get("/api/assemblies/thesis-sled-type1/vehicle-rig")
+    assert wrong.status_code == 422 and _paths(wrong) == ["test_rig"]
+    assert api.get("/api/assemblies/none/vehicle-rig").status_code == 404
 
 
 def test_delete_only_when_unreferenced(api: TestClient) -> None:

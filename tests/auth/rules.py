@@ -152,6 +152,8 @@ def _other_rules() -> dict[tuple[str, str], Rule]:
         ("GET", "/api/terra/soils/{name}"): Rule("self", 404, _fixed("/api/terra/soils/no-such-soil")),
         ("GET", "/api/assemblies/{name}/rig"): Rule(
             "read", 200, _fixed("/api/assemblies/p1-assemblies/rig", params=P1)),
+        ("GET", "/api/assemblies/{name}/vehicle-rig"): Rule(  # p1-assemblies is a type-1 assembly: 422
+            "read", 422, _fixed("/api/assemblies/p1-assemblies/vehicle-rig", params=P1)),
         ("POST", "/api/import"): Rule(
             "write", 200, lambda w, r: ("/api/import", {"params": P1, "json": w.spec_copy("materials")})),
         ("GET", "/runs/{job_id}"): Rule("page_item", 200, lambda w, r: (f"/runs/{w.job_id}", {})),

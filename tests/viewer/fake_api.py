@@ -101,9 +101,17 @@ class FakeApi:
 
         @app.get("/api/assemblies/{name}/rig")
         def rig(name: str) -> dict[str, Any]:
+            if self.vehicle and name == VEHICLE_ASSEMBLY:  # as the real API answers a type-2 assembly
+                raise HTTPException(422, [{"path": "test_rig", "msg": f"assembly '{name}' uses a type2 rig"}])
             if name != "demo":
                 raise HTTPException(404, f"no assembly {name}")
             return self.rig.model_dump(mode="json")
+
+        @app.get("/api/assemblies/{name}/vehicle-rig")
+        def vehicle_rig(name: str) -> dict[str, Any]:
+            if not self.vehicle or name != VEHICLE_ASSEMBLY:
+                raise HTTPException(404, f"no vehicle assembly {name}")
+            return self.vehicle.rig.model_dump(mode="json")
 
         @app.post("/api/jobs", status_code=202)
         def post_job(body: dict[str, Any]) -> dict[str, Any]:
@@ -146,6 +154,7 @@ class FakeApi:
 
 
 VEHICLE_JOB = "9"
+VEHICLE_ASSEMBLY = "sled"  # a type-2 assembly: /rig answers 422, /vehicle-rig the vehicle run's rig
 
 
 @dataclass

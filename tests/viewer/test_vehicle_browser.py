@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import pytest
 from browser_tools import VIEWPORT, changed_pixels, chromium, free_port, screenshot, wait_for_canvas
-from fake_api import VEHICLE_JOB, FakeApi, ServerThread, vehicle_run
+from fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, ServerThread, vehicle_run
 from telasto.api.routers import pages
 from telasto.config import Settings
 from telasto.library.to_vehicle import seed_vehicle_rig
@@ -69,3 +69,21 @@ def test_a_vehicle_run_is_drawn_and_replays(stack: Stack) -> None:
         time.sleep(0.4)
         playing = screenshot(page, "vehicle_run_playing")
         assert changed_pixels(with_track, playing, box=CANVAS) > 50  # the settling sled moves
+
+
+def test_a_vehicle_assembly_opens_as_the_sled_at_its_start_pose(stack: Stack) -> None:
+    """The library's "Open 3D" on a type-2 assembly: its /rig is a 422, so the view draws the vehicle rig."""
+    with chromium() as browser:
+        page = browser.new_page(viewport=VIEWPORT)  # type: ignore[attr-defined]
+        page.set_default_timeout(90000)
+        page.goto(f"{stack.base_url}/viewer/assembly/{VEHICLE_ASSEMBLY}/")
+        wait_for_canvas(page)
+        page.get_by_text("full vehicle, start pose", exact=False).wait_for()
+        page.get_by_text("Follow vehicle").wait_for()
+        time.sleep(6.0)
+        with_track = screenshot(page, "vehicle_assembly_with_track")
+        page.get_by_role("checkbox").first.click()  # "Show track"
+        time.sleep(2.0)
+        without_track = screenshot(page, "vehicle_assembly_without_track")
+        assert changed_pixels(with_track, without_track, box=CANVAS) > 2000  # the belt is drawn
+        assert "⚠" not in page.inner_text("body")

@@ -404,8 +404,18 @@ def load_rig(
         raise InvalidSpecError(exc.reason, exc.path) from exc
 
 
+def load_vehicle_rig(session: Session, assembly_name: str, revision: int | None = None) -> VehicleRig:
+    """The full-vehicle rig of a type-2/-3 assembly revision; a type-1 assembly is a 422 naming ``test_rig``."""
+    rig = load_rig(session, assembly_name, revision, vehicle=True)
+    if not isinstance(rig, VehicleRig):
+        raise InvalidSpecError(f"assembly '{assembly_name}' uses a type1 rig: its rig is GET .../rig", "test_rig")
+    return rig
+
+
 def as_spec(row: DesignRevision) -> Spec:
     return cast(Spec, parse_spec(row.spec))
 
 
-__all__ = ["LibraryError", "Page", "create", "update", "get_revision", "list_latest", "delete", "load_rig"]
+__all__ = [
+    "LibraryError", "Page", "create", "update", "get_revision", "list_latest", "delete", "load_rig", "load_vehicle_rig"
+]  # fmt: skip

@@ -82,13 +82,27 @@ class ClientSession:
 
     def open_assembly(self, name: str, revision: int | None, project: str | None = None) -> None:
         self.source.project = project  # the design panel reads, saves and runs in the same project
-        rig = self.source.rig(name, revision)
+        try:
+            rig = self.source.rig(name, revision)
+        except SourceError as exc:
+            if "type2" not in str(exc) and "type3" not in str(exc):
+                raise
+            self._open_vehicle_assembly(name, revision)
+            return
         self._header.content = f"**{name}**" + (f" · revision {revision}" if revision else " · latest")
         self.show_rig(rig, self._arms_of(name, revision))
         if self._design is None:
             with self._tab_group().add_tab("Design", viser.Icon.ADJUSTMENTS):
                 self._design = DesignPanel(self.client.gui, self, name)
         self._design.load(revision)
+
+    def _open_vehicle_assembly(self, name: str, revision: int | None) -> None:
+        """A type-2/-3 assembly: the sled drawn at its placed start pose on its ground (no design panel: its
+        preview redraws type-1 rigs; the library page edits the vehicle's subsystems)."""
+        self._header.content = (
+            f"**{name}**" + (f" · revision {revision}" if revision else " · latest") + " · full vehicle, start pose"
+        )
+        self.show_vehicle(self.source.vehicle_rig(name, revision), 0.0)
 
     def open_job(self, job_id: str) -> None:
         job = self.source.job(job_id)

@@ -76,6 +76,11 @@ class ApiSource:
         path = f"/api/assemblies/{assembly}/rig"
         return Type1Rig.model_validate(self._get(path, revision=revision, project=project or self.project))
 
+    def vehicle_rig(self, assembly: str, revision: int | None = None, project: str | None = None) -> VehicleRig:
+        """The full-vehicle rig of a type-2/-3 assembly (``GET /api/assemblies/{name}/vehicle-rig``)."""
+        path = f"/api/assemblies/{assembly}/vehicle-rig"
+        return VehicleRig.model_validate(self._get(path, revision=revision, project=project or self.project))
+
     def job_rig(self, job_id: str) -> Type1Rig | VehicleRig:
         """The rig stored with a job: a ``VehicleRig`` for a type-2/-3 run, else a ``Type1Rig``."""
         data = self._get(f"/api/jobs/{job_id}/rig")

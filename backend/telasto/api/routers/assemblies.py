@@ -7,6 +7,7 @@ from telasto.api.schemas_common import RevisionQuery
 from telasto.library import service
 from telasto.library.routes import design_router, library_errors
 from telasto.sim.rig import Type1Rig
+from telasto.sim.vehicle_rig import VehicleRig
 
 router = design_router("assemblies")
 
@@ -15,3 +16,13 @@ router = design_router("assemblies")
 def assembly_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> Type1Rig:
     with library_errors():
         return service.load_rig(session, name, revision)
+
+
+@router.get(
+    "/{name}/vehicle-rig",
+    response_model=VehicleRig,
+    summary="The resolved full-vehicle rig of a type-2/-3 assembly (SI, side view, nominal geometry)",
+)
+def assembly_vehicle_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> VehicleRig:
+    with library_errors():
+        return service.load_vehicle_rig(session, name, revision)
