@@ -1,4 +1,4 @@
-"""Runs the page logic's own JS tests (node's built-in runner) from pytest."""
+"""Runs the pages' own JS logic tests (node's built-in runner) from pytest: every ``*.test.mjs`` here."""
 
 from __future__ import annotations
 
@@ -9,14 +9,18 @@ from pathlib import Path
 import pytest
 
 HERE = Path(__file__).resolve().parent
+NODE_TESTS = sorted(HERE.glob("*.test.mjs"))
 
 
-def test_page_logic_passes_node_tests() -> None:
+def test_every_page_module_has_its_node_tests() -> None:
+    assert {p.name for p in NODE_TESTS} >= {"logic.test.mjs", "studies_logic.test.mjs", "vehicle_logic.test.mjs"}
+
+
+@pytest.mark.parametrize("test_file", NODE_TESTS, ids=lambda p: p.name)
+def test_page_logic_passes_node_tests(test_file: Path) -> None:
     node = shutil.which("node")
     if node is None:
         pytest.skip("node is not installed")
-    result = subprocess.run(
-        [node, "--test", str(HERE / "logic.test.mjs")], capture_output=True, text=True, timeout=60
-    )
+    result = subprocess.run([node, "--test", str(test_file)], capture_output=True, text=True, timeout=60)
     assert result.returncode == 0, result.stdout + result.stderr
     assert "# fail 0" in result.stdout

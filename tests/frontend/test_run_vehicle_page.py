@@ -1,10 +1,8 @@
-"""The run page's "Vehicle" section without a browser: its markup, its module, its keys, its node tests."""
+"""The run page's "Vehicle" section without a browser: its markup, its module, its keys (its node tests: test_logic_js.py)."""
 
 from __future__ import annotations
 
 import re
-import shutil
-import subprocess
 from pathlib import Path
 
 import pytest
@@ -51,14 +49,3 @@ def test_the_summary_keys_the_cards_read_are_in_the_contract() -> None:
     contract = CONTRACTS.read_text(encoding="utf-8")
     assert len(read) >= 15, read
     assert not [key for key in read if key not in contract], read
-
-
-def test_vehicle_logic_passes_node_tests() -> None:
-    node = shutil.which("node")
-    if node is None:
-        pytest.skip("node is not installed")
-    result = subprocess.run(
-        [node, "--test", str(HERE / "vehicle_logic.test.mjs")], capture_output=True, text=True, timeout=60
-    )
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "# fail 0" in result.stdout

@@ -2,8 +2,6 @@
 
 from __future__ import annotations
 
-import shutil
-import subprocess
 from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
@@ -108,14 +106,3 @@ def test_nav_has_studies_and_validation_in_order() -> None:
     hrefs = [part.split('"', 1)[0] for part in nav.split('href="')[1:]]
     assert hrefs == ["/", "/runs", "/compare", "/studies", "/validation", "/terra"]
     assert '<a href="/validation" aria-current="page">Validation</a>' in nav
-
-
-def test_studies_logic_passes_node_tests() -> None:
-    node = shutil.which("node")
-    if node is None:
-        pytest.skip("node is not installed")
-    result = subprocess.run(
-        [node, "--test", str(HERE / "studies_logic.test.mjs")], capture_output=True, text=True, timeout=60
-    )
-    assert result.returncode == 0, result.stdout + result.stderr
-    assert "# fail 0" in result.stdout

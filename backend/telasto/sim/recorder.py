@@ -42,16 +42,36 @@ def tension_points(built: BuiltModel) -> dict[str, np.ndarray]:
     return {"upper_run": upper, "lower_run": lower}
 
 
-class Recorder:
+class DivergenceWatch:
+    """The run state every pre-step recorder keeps (type 1 and the full vehicle): steps taken, the last time,
+    and when and why the run stopped early; ``outcome`` turns it and the solver's error into the status."""
+
+    def __init__(self) -> None:
+        self.steps, self.last_time_s = 0, 0.0
+        self.diverged_at_s: float | None = None
+        self.cause: str | None = None
+
+    def _diverge(self, t: float, cause: str) -> bool:
+        self.diverged_at_s, self.cause = t, cause
+        return False
+
+    def outcome(self, solver_error: str | None) -> tuple[str, str | None]:
+        if self.cause is not None:
+            return "diverged", self.cause
+        if solver_error is not None:
+            self.diverged_at_s = self.last_time_s
+            return "diverged", solver_error
+        return "succeeded", None
+
+
+class Recorder(DivergenceWatch):
     """Callable state of the pre-step user function."""
 
     def __init__(self, built: BuiltModel, on_progress: ProgressCallback | None, started: float) -> None:
         s = built.settings
         self.built, self.on_progress, self.started = built, on_progress, started
         self.controller = SpeedController(built.rig.controller, s.target_speed_kmh)
-        self.steps, self.last_time_s = 0, 0.0
-        self.diverged_at_s: float | None = None
-        self.cause: str | None = None
+        super().__init__()
         self.cancelled = False
         self.max_deviation_m = 0.0
         self.callback_error: Exception | None = None
@@ -154,10 +174,6 @@ class Recorder:
             out[name] = float(self.built.connection_force_n(stretch[k : k + 1])[0])
         return out
 
-    def _diverge(self, t: float, cause: str) -> bool:
-        self.diverged_at_s, self.cause = t, cause
-        return False
-
     def _progress(self, t: float) -> bool:
         if self.on_progress is None:
             return True
@@ -190,14 +206,10 @@ class Recorder:
 
     # --- after the run ----------------------------------------------------------------------------------
     def outcome(self, solver_error: str | None) -> tuple[str, str | None]:
-        if self.cause is not None:
-            return "diverged", self.cause
-        if solver_error is not None:
-            self.diverged_at_s = self.last_time_s
-            return "diverged", solver_error
-        if self.cancelled:
+        status, cause = super().outcome(solver_error)
+        if status == "succeeded" and self.cancelled:
             return "cancelled", "cancelled by the caller"
-        return "succeeded", None
+        return status, cause
 
     def series(self) -> dict[str, np.ndarray]:
         data = np.array(self.rows, dtype=float).reshape(-1, len(self.keys))

@@ -14,6 +14,7 @@ import exudyn as exu
 import numpy as np
 
 from telasto.sim.controller import SpeedController
+from telasto.sim.recorder import DivergenceWatch
 from telasto.sim.vehicle.model import VehicleModel
 from telasto.sim.vehicle.poses import PoseLog
 from telasto.sim.vehicle_rig import CHASSIS
@@ -47,16 +48,14 @@ KEYS = (
 )
 
 
-class VehicleRecorder:
+class VehicleRecorder(DivergenceWatch):
     """Callable state of the pre-step user function of a vehicle run."""
 
     def __init__(self, model: VehicleModel) -> None:
         self.model, self.ground = model, model.ground
         mbs, s = model.mbs, model.settings
         self.controller = SpeedController(model.rig.track_system.controller, s.target_speed_kmh)
-        self.steps, self.last_time_s = 0, 0.0
-        self.diverged_at_s: float | None = None
-        self.cause: str | None = None
+        super().__init__()
         self.rows: list[list[float]] = []
         self._next_sample = 0.0
         self._torque = 0.0
@@ -162,18 +161,6 @@ class VehicleRecorder:
         length = float(np.hypot(*d))
         start = self._start.setdefault(name, length)
         return (start - length) * 1e3
-
-    def _diverge(self, t: float, cause: str) -> bool:
-        self.diverged_at_s, self.cause = t, cause
-        return False
-
-    def outcome(self, solver_error: str | None) -> tuple[str, str | None]:
-        if self.cause is not None:
-            return "diverged", self.cause
-        if solver_error is not None:
-            self.diverged_at_s = self.last_time_s
-            return "diverged", solver_error
-        return "succeeded", None
 
     def series(self) -> dict[str, np.ndarray]:
         data = np.array(self.rows, dtype=float).reshape(-1, len(KEYS))
