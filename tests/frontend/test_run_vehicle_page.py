@@ -1,4 +1,4 @@
-"""The run page's "Vehicle" section without a browser: its markup, its module, its keys (its node tests: test_logic_js.py)."""
+"""The run page's "Vehicle" section without a browser: markup, module, keys (node tests: test_logic_js.py)."""
 
 from __future__ import annotations
 
