@@ -4,7 +4,7 @@ Prints two tables (markdown) for the seeded thesis sled (48 segments) and notes 
 noisy on a shared machine, so the process CPU time is printed too.
 
     .venv/bin/python bench/bench_sim.py [--end-time 9] [--speeds 10,25,50,80] [--convergence-speed 25]
-        [--laws isotropic,polynomial]
+        [--laws isotropic,polynomial] [--track-elements compiled,exudyn]
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ import platform
 from pathlib import Path
 
 from telasto.library.to_rig import thesis_type1_rig
+from telasto.sim import exudyn_module
 from telasto.sim.model import stable_step_s
 from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
@@ -43,21 +44,24 @@ def window_for(end_time_s: float) -> tuple[float, float]:
     return (6.0, 9.0) if end_time_s >= 9.0 else (end_time_s * 2 / 3, end_time_s)
 
 
-def speed_table(rig: Type1Rig, speeds: list[float], end_time_s: float, laws: list[str]) -> None:
+def speed_table(
+    rig: Type1Rig, speeds: list[float], end_time_s: float, laws: list[str], elements: list[str]
+) -> None:
     print(f"\n### Cost per simulated second ({end_time_s:g} s runs, window {window_for(end_time_s)})\n")
     print(
-        "| connection | speed km/h | status | step s | wall s / sim s | CPU s / sim s | mean torque Nm | spread Nm | "
-        "mean speed km/h | max joint distance from wrap path mm | divergence watch |"
+        "| track element | connection | speed km/h | status | step s | wall s / sim s | CPU s / sim s | "
+        "mean torque Nm | spread Nm | mean speed km/h | max joint distance from wrap path mm | divergence watch |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for law, speed in ((law, speed) for law in laws for speed in speeds):
+    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    for element, law, speed in ((e, law, v) for e in elements for law in laws for v in speeds):
         settings = SimSettings(
-            speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), connection_law=law
-        )
+            speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), connection_law=law,
+            track_element=element,
+        )  # fmt: skip
         s = simulate(rig, settings).summary
         sim = max(s["sim_time_s"], 1e-9)
         print(
-            f"| {law} | {speed:g} | {s['status']} | {s['step_s']:.3g} | {s['wall_time_s'] / sim:.2f} | "
+            f"| {element} | {law} | {speed:g} | {s['status']} | {s['step_s']:.3g} | {s['wall_time_s'] / sim:.2f} | "
             f"{s['cpu_time_s'] / sim:.2f} | {fmt(s['mean_torque_nm'])} | {fmt(s['torque_spread_nm'])} | "
             f"{fmt(s['mean_speed_kmh'])} | {s['max_path_deviation_mm']:.1f} | {s['cause'] or 'ok'} |",
             flush=True,
@@ -101,13 +105,18 @@ def main() -> None:
     parser.add_argument(
         "--laws", default="isotropic", help="connection formulations to tabulate, e.g. isotropic,polynomial"
     )
+    parser.add_argument(
+        "--track-elements", default="compiled", help="track element implementations, e.g. compiled,exudyn"
+    )
     args = parser.parse_args()
     print(
         f"machine: nproc={os.cpu_count()}, CPU {cpu_model()}, Python {platform.python_version()}, "
+        f"Exudyn module {exudyn_module()}, "
         f"load average {os.getloadavg()[0]:.1f} (shared with other work: wall times are noisy)"
     )
     rig = bench_rig()
-    speed_table(rig, [float(v) for v in args.speeds.split(",")], args.end_time, args.laws.split(","))
+    speeds = [float(v) for v in args.speeds.split(",")]
+    speed_table(rig, speeds, args.end_time, args.laws.split(","), args.track_elements.split(","))
     if not args.skip_convergence:
         convergence_table(rig, args.convergence_speed, args.end_time)
 

@@ -19,6 +19,7 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
+import telasto.sim  # noqa: F401 (first: selects Exudyn's fast module before a test module imports exudyn)
 from sqlalchemy import Engine, text
 from sqlalchemy.orm import Session
 from telasto.auth.service import ensure_builtin_projects

@@ -33,8 +33,9 @@ def test_isotropic_stiffness_is_the_polynomial_secant_at_the_operating_tension(r
 
 
 def test_bending_springs_carry_the_wrap_kink_and_nothing_on_straight_runs(rig: Type1Rig) -> None:
-    """At t = 0 each bending spring's moment is k_bend x (angle between its two segments), sign included."""
-    built = build_model(rig, settings())
+    """At t = 0 each bending spring's moment is k_bend x (angle between its two segments), sign included
+    (the Exudyn-item joints; the compiled element's springs: the test below)."""
+    built = build_model(rig, settings(track_element="exudyn"))
     mbs = built.mbs
     poses = built.wrap.segment_poses
     n = len(poses)
@@ -48,6 +49,19 @@ def test_bending_springs_carry_the_wrap_kink_and_nothing_on_straight_runs(rig: T
     assert len(moments) == n
     assert moments == pytest.approx([k_bend * a for a in kinks], abs=1e-9)
     assert any(abs(a) < 1e-9 for a in kinks) and any(abs(a) > 0.1 for a in kinks)  # both kinds are present
+
+
+def test_compiled_bending_springs_see_the_wrap_kink(rig: Type1Rig) -> None:
+    """The compiled element's bending spring acts on the relative angle plus its offset: at the wrapped start
+    that is the kink between neighbours (zero on straight runs), with the loop's 2 pi removed."""
+    built = build_model(rig, settings())
+    element = built.general_contact
+    angles = np.array(built.wrap.segment_poses)[:, 2]
+    n = len(angles)
+    kinks = [math.remainder(angles[(k + 1) % n] - angles[k], 2 * math.pi) for k in range(n)]
+    seen = element.ref[element.seg[np.arange(1, n + 1) % n], 2] - element.ref[element.seg, 2] + element.bend_offsets
+    assert seen == pytest.approx(kinks, abs=1e-12)
+    assert any(abs(a) < 1e-9 for a in kinks) and any(abs(a) > 0.1 for a in kinks)
 
 
 def test_the_damping_cap_does_not_follow_the_step(rig: Type1Rig) -> None:

@@ -107,13 +107,28 @@ def add_connections(
     return force_law if settings.connection_law == "polynomial" else None
 
 
+def isotropic_params(law: ConnectionLaw, stiffness_n_per_m: float) -> np.ndarray:
+    """[joint stiffness N/m, joint damping Ns/m, bending stiffness Nm/rad, bending damping Nms/rad] of the
+    ``isotropic`` connection: one damping in every in-plane direction, the smaller of Table 1's two."""
+    damping = min(law.longitudinal_damping_ns_per_m, law.shear_damping_ns_per_m)
+    return np.array([stiffness_n_per_m, damping, law.bending_poly_nm[0], law.bending_damping_nms_per_rad])
+
+
+def compiled_chain_params(rig: Type1Rig, settings: SimSettings, law: ConnectionLaw) -> np.ndarray | None:
+    """The joints' parameters when the compiled track element carries them (``isotropic`` only), else None:
+    then the connectors of ``add_connections`` join the segments."""
+    if settings.track_element != "compiled" or settings.connection_law != "isotropic":
+        return None
+    return isotropic_params(law, isotropic_joint_stiffness_n_per_m(rig, settings, law))
+
+
 def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list[tuple[Any, Any]]) -> None:
     """Joint springs on position markers plus bending springs on the angle coordinates (zero when straight).
 
     The angle coordinate of a 2D rigid node is its rotation from the reference pose, so the bending spring's
     offset removes the reference kink between neighbours (taken in (-pi, pi]: the loop's 2 pi is not a kink).
     """
-    damping = min(law.longitudinal_damping_ns_per_m, law.shear_damping_ns_per_m)
+    _, damping, k_bend, d_bend = isotropic_params(law, stiffness)
     n = len(markers)
     for k in range(n):
         rear, front = mbs.GetMarker(markers[k][1]), mbs.GetMarker(markers[(k + 1) % n][0])
@@ -123,7 +138,7 @@ def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list
         ]
         mbs.AddObject(
             eii.ObjectConnectorCartesianSpringDamper(
-                markerNumbers=ends, stiffness=[stiffness, stiffness, 0.0], damping=[damping, damping, 0.0]
+                markerNumbers=ends, stiffness=[stiffness, stiffness, 0.0], damping=[float(damping), float(damping), 0.0]
             )
         )
         nodes = [mbs.GetObject(m["bodyNumber"])["nodeNumber"] for m in (rear, front)]
@@ -132,8 +147,8 @@ def _add_isotropic(mbs: Any, law: ConnectionLaw, stiffness: float, markers: list
         mbs.AddObject(
             eii.ObjectConnectorCoordinateSpringDamper(
                 markerNumbers=[mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=nd, coordinate=2)) for nd in nodes],
-                stiffness=law.bending_poly_nm[0],
-                damping=law.bending_damping_nms_per_rad,
+                stiffness=float(k_bend),
+                damping=float(d_bend),
                 offset=-kink,
             )
         )

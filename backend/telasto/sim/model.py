@@ -21,10 +21,16 @@ import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use
 import numpy as np
 
 from telasto.sim import contacts as ct
-from telasto.sim.chain import add_connections, isotropic_joint_stiffness_n_per_m, longitudinal_stiffness_n_per_m
+from telasto.sim.chain import (
+    add_connections,
+    compiled_chain_params,
+    isotropic_joint_stiffness_n_per_m,
+    longitudinal_stiffness_n_per_m,
+)
 from telasto.sim.connection import ConnectionLaw, scaled_law
 from telasto.sim.rig import Type1Rig
 from telasto.sim.settings import SimSettings
+from telasto.sim.track_element import Holders, TrackElement, add_track_element
 from telasto.sim.wrapper import TrackWrap, rail_direction, static_stretch_m, wrap_track
 
 BEARING_STIFFNESS_N_PER_M = 5e6  # axle bearings and frame: much stiffer than any contact
@@ -51,7 +57,6 @@ class BuiltModel:
     holder_nodes: dict[str, Any]
     sprocket_node: Any
     torque_load: Any
-    gravity_loads: list[Any]
     sensors: dict[str, Any]
     general_contact: Any
     segment_reference: np.ndarray
@@ -175,15 +180,27 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     law, notes = effective_law(rig, settings)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
     segments, seg_markers, reference = _add_segments(mbs, rig, wrap)
-    force_law = add_connections(mbs, rig, settings, law, seg_markers)
+    compiled_chain = compiled_chain_params(rig, settings, law)
+    force_law = None if compiled_chain is not None else add_connections(mbs, rig, settings, law, seg_markers)
     holders, holder_markers, bearings = _add_holders(mbs, rig, wrap, ground)
     torque_load = _coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
-    # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
-    weight = rig.track.segment_mass_kg * rig.gravity_m_s2
-    gravity = [_coordinate_load(mbs, node, 1, -weight) for node in segments[0]]
-    gc = ct.add_general_contact(mbs, rig, wrap, ground, seg_markers, holder_markers, phase)
+    if settings.track_element == "compiled":  # joints (isotropic), contacts and the segments' weight
+        ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
+        wheels = {w.name: holder_markers[w.name] for w in rig.wheels}
+        contact: Any = add_track_element(
+            mbs, rig, wrap, segments[0], Holders(holder_markers["sprocket"], wheels, ground_marker), phase,
+            compiled_chain,
+        )  # fmt: skip
+    else:
+        # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
+        weight = rig.track.segment_mass_kg * rig.gravity_m_s2
+        for node in segments[0]:
+            _coordinate_load(mbs, node, 1, -weight)
+        contact = ct.add_general_contact(mbs, rig, wrap, ground, seg_markers, holder_markers, phase)
     sensors = _add_sensors(mbs, rig, holders, bearings)
     mbs.Assemble()
+    if isinstance(contact, TrackElement):
+        contact.bind(mbs)
     return BuiltModel(
         system=system,
         mbs=mbs,
@@ -195,12 +212,11 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         holder_nodes=holders,
         sprocket_node=holders["sprocket"],
         torque_load=torque_load,
-        gravity_loads=gravity,
         sensors=sensors,
-        general_contact=gc,
+        general_contact=contact,
         segment_reference=reference,
         notes=notes,
-        keep_alive=[force_law],
+        keep_alive=[force_law, contact],
         longitudinal_stiffness_n_per_m=longitudinal_stiffness_n_per_m(rig, settings, law),
     )
 

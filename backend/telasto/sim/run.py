@@ -59,12 +59,25 @@ def simulation_settings(built: BuiltModel) -> Any:
     ti.numberOfSteps = max(1, round(s.end_time_s / stable_step_s(built.rig, s)))
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
-    ti.explicit.computeMassMatrixInversePerBody = True
+    ti.explicit.computeMassMatrixInversePerBody = per_body_mass_inverse(built.mbs)
     ss.linearSolver.solverType = exu.LinearSolverType.EigenSparse
     ss.solution.file.write = False
     ss.solution.sensors.writePeriod = 1.0 / s.sample_rate_hz
     ss.parallel.numberOfThreads = s.threads
     return ss
+
+
+def per_body_mass_inverse(mbs: Any) -> bool:
+    """Invert the mass matrix body by body (about twice as fast as the global solve), except where the loaded
+    Exudyn module refuses it: the checked ``exudynCPP`` refuses it for the massless ``ObjectGenericODE2`` of the
+    compiled track element, which only adds forces (the unchecked ``exudynCPPfast`` skips it; results equal)."""
+    from telasto.sim import exudyn_module
+
+    if exudyn_module() == "exudynCPPfast":
+        return True
+    return not any(
+        mbs.GetObject(i)["objectType"] == "GenericODE2" for i in range(mbs.systemData.NumberOfObjects())
+    )
 
 
 def _solver_type(name: str) -> Any:

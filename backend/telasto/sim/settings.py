@@ -30,6 +30,11 @@ class SimSettings(BaseModel):
     )
     max_path_deviation_m: float = Field(default=0.12, gt=0, description="a joint farther off its path diverged")
     threads: int = Field(default=1, ge=1, le=64)
+    track_element: Literal["compiled", "exudyn"] = Field(
+        default="compiled",
+        description="the track's joints and contacts as one compiled element (sim/track_element.py, fastest) or "
+        "as Exudyn connectors and GeneralContact (the reference formulation of the same laws)",
+    )
     connection_law: Literal["isotropic", "linear", "polynomial"] = Field(
         default="isotropic",
         description="segment connection (sim/chain.py): isotropic joint spring at the Table 1 secant (fastest), "

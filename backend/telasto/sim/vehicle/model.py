@@ -22,6 +22,7 @@ import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use
 import numpy as np
 
 from telasto.sim import contacts as ct
+from telasto.sim.chain import compiled_chain_params
 from telasto.sim.model import (
     BEARING_FRICTION_ZONE_RAD_S,
     BEARING_STIFFNESS_N_PER_M,
@@ -34,6 +35,7 @@ from telasto.sim.model import (
     stable_step_s,
 )
 from telasto.sim.settings import SimSettings
+from telasto.sim.track_element import Holders, TrackElement, add_track_element
 from telasto.sim.vehicle.contacts import add_vehicle_contact
 from telasto.sim.vehicle.ground import SnowGround
 from telasto.sim.vehicle.limits import OneSidedSprings
@@ -180,10 +182,12 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     segments, seg_markers, reference = _add_segments(
         mbs, ts, replace(wrap, segment_poses=placement.poses(wrap.segment_poses))
     )
-    keep_alive = [_add_connections(mbs, ts, settings, law, seg_markers)]
-    weight = ts.track.segment_mass_kg * ts.gravity_m_s2  # as coordinate loads: cheaper than mass loads
-    for node in segments[0]:
-        _coordinate_load(mbs, node, 1, -weight)
+    compiled_chain = compiled_chain_params(ts, settings, law)
+    keep_alive = [None if compiled_chain is not None else _add_connections(mbs, ts, settings, law, seg_markers)]
+    if settings.track_element == "exudyn":  # the compiled element carries the segments' weight itself
+        weight = ts.track.segment_mass_kg * ts.gravity_m_s2  # as coordinate loads: cheaper than mass loads
+        for node in segments[0]:
+            _coordinate_load(mbs, node, 1, -weight)
     parts = _add_vehicle_parts(mbs, rig, wrap, b)
     keep_alive.append(parts.one_sided)
     half_belt = 0.5 * ts.track.thickness_m
@@ -202,12 +206,19 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
         "ground": mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0])),
     }
     box = travel_box(rig, settings, wrap, placement)
-    gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
+    if settings.track_element == "compiled":
+        holders = Holders(handles["sprocket"], handles["wheels"], handles["rails"], tuple(handles["rails_cm"]))
+        gc: Any = add_track_element(mbs, ts, wrap, segments[0], holders, phase, compiled_chain)
+    else:
+        gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
+    keep_alive.append(gc)
     if isinstance(rig.terrain, SoftSoil):
         ground_loads: Any = SnowGround(mbs, rig, bottoms, parts.front, box, b.frame(CHASSIS, rig.chassis.cm))
     else:
         ground_loads = RoadGround(mbs, rig, bottoms, parts.front)
     mbs.Assemble()
+    if isinstance(gc, TrackElement):
+        gc.bind(mbs)
     model = VehicleModel(
         system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
         segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,

@@ -51,8 +51,8 @@ def simulate_vehicle(
         return recorder.pre_step(mbs, t) and progress.tick(t, recorder)
 
     model.mbs.SetPreStepUserFunction(pre_step)
-    # the type-1 solver settings read only .settings and .rig (for the step) of the built model
-    shim = cast(Any, SimpleNamespace(settings=settings, rig=rig.track_system))
+    # the type-1 solver settings read only .settings, .rig (for the step) and .mbs of the built model
+    shim = cast(Any, SimpleNamespace(settings=settings, rig=rig.track_system, mbs=model.mbs))
     error = solve(model.mbs, simulation_settings(shim), settings.integrator)
     if progress.error is not None:
         raise progress.error

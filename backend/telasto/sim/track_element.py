@@ -1,0 +1,177 @@
+"""The compiled track element: the track's joints and contacts as one Exudyn item (``track_kernel.py``).
+
+Exudyn plane: telasto (x, z) -> Exudyn (X, Y). The element is an ``ObjectGenericODE2`` over the segment and
+holder nodes with no mass of its own; its force user function reads the system state and calls the numba
+kernel once per right-hand-side evaluation. It holds exactly the laws of the Exudyn-item formulation
+(``chain.py`` isotropic joints and ``contacts.py`` GeneralContact, selected by ``track_element="exudyn"``):
+
+- joint sphere (radius half the belt thickness) at every segment's front joint;
+- wheels and the sprocket rim as circles, one circle per sprocket tooth on the pitch circle;
+- the rail's sliding surface and the clip guide as polylines (per polyline, the closest piece acts);
+- the segments' weight (instead of one Exudyn load per segment);
+- IMPACT mapped onto the linear law at the damping depth (``contacts.linear_contact``), each holder's own
+  dynamic friction coefficient, friction regularised below the rail's stiction transition velocity.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+import numpy as np
+
+from telasto.sim import contacts as ct
+from telasto.sim import track_kernel as tk
+from telasto.sim.rig import ContactParams, Type1Rig
+from telasto.sim.wrapper import TrackWrap, joint_radius_m
+
+
+@dataclass
+class TrackElement:
+    """Arrays of one compiled track element and its force user function (keep it alive while solving)."""
+
+    nodes: list[int]
+    seg: np.ndarray
+    chain: np.ndarray
+    sphere: np.ndarray
+    circles: np.ndarray
+    lines: np.ndarray
+    n_groups: int
+    v_reg: float
+    weight_n: float
+    ref: np.ndarray = field(init=False)
+    bend_offsets: np.ndarray = field(init=False)
+    idx: np.ndarray = field(init=False)
+    out: np.ndarray = field(init=False)
+    _system: Any = field(init=False, default=None)
+
+    def bind(self, mbs: Any) -> None:
+        """Read the nodes' reference coordinates and ODE2 indices (after ``mbs.Assemble()``)."""
+        self.ref = np.array([mbs.GetNode(n)["referenceCoordinates"] for n in self.nodes], dtype=float)
+        self.idx = np.array([mbs.GetNodeODE2Index(n) for n in self.nodes], dtype=np.int64)
+        self.out = np.zeros(3 * len(self.nodes))
+        self.bend_offsets = _bend_offsets(self.ref[self.seg, 2])
+        self._system = mbs.systemData
+
+    def forces(self, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
+        """Generalized forces (3 per element node) at the system state ``q``, ``qt``."""
+        tk.track_forces(
+            q, qt, self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere,
+            self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n,
+        )  # fmt: skip
+        return self.out
+
+    def user_function(self, mbs: Any, t: float, item: int, q: Any, q_t: Any) -> list[float]:
+        """Exudyn's force user function. The system vectors hold the stage state being evaluated (checked for
+        VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
+        than converting the argument lists."""
+        sd = self._system
+        return self.forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)).tolist()
+
+
+class _Nodes:
+    """The element's node list, from Exudyn nodes or rigid markers (body frame = node frame)."""
+
+    def __init__(self, mbs: Any) -> None:
+        self.mbs = mbs
+        self.numbers: list[int] = []
+
+    def index(self, node: Any) -> int:
+        if int(node) not in self.numbers:
+            self.numbers.append(int(node))
+        return self.numbers.index(int(node))
+
+    def of_marker(self, marker: Any) -> tuple[int, np.ndarray]:
+        """(element node or -1 for the ground, 3x3 planar transform marker frame -> node frame)."""
+        m = self.mbs.GetMarker(marker)
+        if m["markerType"] != "BodyRigid":
+            raise ValueError(f"track element: unsupported marker type {m['markerType']}")
+        body = self.mbs.GetObject(m["bodyNumber"])
+        ht = np.asarray(m["localHT"], dtype=float)
+        transform = np.array([[ht[0, 0], ht[0, 1], ht[0, 3]], [ht[1, 0], ht[1, 1], ht[1, 3]], [0.0, 0.0, 1.0]])
+        if body["objectType"] == "Ground":
+            return -1, transform
+        if body["objectType"] != "RigidBody2D" or np.any(np.asarray(body["centerOfMass"]) != 0.0):
+            raise ValueError("track element: holders must be 2D rigid bodies with the node at the centre of mass")
+        return self.index(body["nodeNumber"]), transform
+
+
+def _circle(nodes: _Nodes, marker: Any, radius: float, contact: ContactParams, local=(0.0, 0.0)) -> list[float]:
+    node, tf = nodes.of_marker(marker)
+    x, y, _ = tf @ np.array([local[0], local[1], 1.0])
+    lin = ct.linear_contact(contact)
+    return [node, x, y, radius, lin.stiffness_n_per_m, lin.damping_ns_per_m, contact.mu_dynamic]
+
+
+def _polyline_rows(
+    nodes: _Nodes, marker: Any, points: list[tuple[float, float]], contact: ContactParams, group: int
+) -> list[list[float]]:
+    node, tf = nodes.of_marker(marker)
+    local = [tf @ np.array([x, y, 1.0]) for x, y in points]
+    lin = ct.linear_contact(contact)
+    return [
+        [node, a[0], a[1], b[0], b[1], lin.stiffness_n_per_m, lin.damping_ns_per_m, contact.mu_dynamic, group]
+        for a, b in zip(local, local[1:], strict=False)
+    ]
+
+
+@dataclass(frozen=True)
+class Holders:
+    """Rigid markers the track touches: ``sprocket`` and ``wheels`` at their centres, ``rail`` the frame in
+    which the rail polylines minus ``rail_origin`` are fixed (a ground marker for type 1)."""
+
+    sprocket: Any
+    wheels: dict[str, Any]
+    rail: Any
+    rail_origin: tuple[float, float] = (0.0, 0.0)
+
+
+def add_track_element(
+    mbs: Any,
+    rig: Type1Rig,
+    wrap: TrackWrap,
+    segment_nodes: list[Any],
+    holders: Holders,
+    phase_rad: float,
+    chain: np.ndarray | None,
+) -> TrackElement:
+    """Add the element (call ``element.bind(mbs)`` after ``mbs.Assemble()``). ``chain`` from
+    ``chain.isotropic_params``, or None when the joints are separate Exudyn connectors (linear/polynomial laws)."""
+    nodes = _Nodes(mbs)
+    seg = np.array([nodes.index(n) for n in segment_nodes], dtype=np.int64)
+    r_j, half = joint_radius_m(rig), 0.5 * rig.track.pitch_m
+    circles = [_circle(nodes, holders.wheels[w.name], w.radius_m, w.contact) for w in rig.wheels]
+    s = rig.sprocket
+    circles.append(_circle(nodes, holders.sprocket, s.pitch_radius_m - r_j, s.contact))
+    for i in range(s.teeth):
+        a = phase_rad + 2 * math.pi * i / s.teeth
+        tooth = (s.pitch_radius_m * math.cos(a), s.pitch_radius_m * math.sin(a))
+        circles.append(_circle(nodes, holders.sprocket, s.knob_radius_m, s.contact, tooth))
+    ox, oy = holders.rail_origin
+    lines: list[list[float]] = []
+    for group, polyline in enumerate((ct.rail_surface_polyline(wrap, r_j), ct.guide_polyline(rig, r_j))):
+        shifted = [(x - ox, y - oy) for x, y in polyline]
+        lines += _polyline_rows(nodes, holders.rail, shifted, rig.rail.contact, group)
+    element = TrackElement(
+        nodes=nodes.numbers,
+        seg=seg,
+        chain=np.zeros(0) if chain is None else np.concatenate(([half], chain)),
+        sphere=np.array([half, r_j]),
+        circles=np.array(circles, dtype=float),
+        lines=np.array(lines, dtype=float),
+        n_groups=2,
+        v_reg=rig.rail.contact.stiction_velocity_m_s,
+        weight_n=rig.track.segment_mass_kg * rig.gravity_m_s2,
+    )
+    user_function: Any = element.user_function  # Exudyn's stub types the callback by its own protocol
+    mbs.AddObject(eii.ObjectGenericODE2(nodeNumbers=element.nodes, forceUserFunction=user_function))
+    return element
+
+
+def _bend_offsets(angles: np.ndarray) -> np.ndarray:
+    """Per joint: the reference kink (in (-pi, pi], the loop's 2 pi is not a kink) minus the reference
+    relative angle, so that the bending spring is zero when neighbours are in line."""
+    rel = np.roll(angles, -1) - angles
+    return np.array([math.remainder(d, 2.0 * math.pi) for d in rel]) - rel

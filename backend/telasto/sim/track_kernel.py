@@ -1,0 +1,231 @@
+"""The compiled track element's force kernel: segment joints, bending springs and the track's contacts.
+
+One call computes every generalized force of the track element from the system state (Exudyn plane X, Y;
+angles about +Z; SI units). It is compiled by numba, because the same forces as separate Exudyn items
+(Cartesian joint springs and GeneralContact) cost about 80 % of a type-1 step, most of it in recomputing
+each body's rotation for every marker and in the contact search tree (docs/validation.md, numerics).
+
+Nodes are the element's own list: ``idx[j]`` is node j's first ODE2 index in the system vector, ``ref[j]``
+its reference coordinates (X, Y, angle); node -1 is the ground. The force laws are those of
+``telasto.sim.contacts`` (Exudyn's GeneralContact): linear penalty k * penetration + d * penetration rate,
+acting only while it presses, and Coulomb friction regularised linearly below ``v_reg``.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+# column layout of the holder circles and the rail line segments (float arrays, one row per item)
+C_NODE, C_X, C_Y, C_RADIUS, C_K, C_D, C_MU = range(7)
+L_NODE, L_AX, L_AY, L_BX, L_BY, L_K, L_D, L_MU, L_GROUP = range(9)
+
+
+@njit(cache=True)
+def node_states(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Per node: X, Y, angle, vX, vY, omega, cos, sin (world, SI)."""
+    n = idx.shape[0]
+    s = np.empty((n, 8))
+    for j in range(n):
+        i = idx[j]
+        s[j, 0] = ref[j, 0] + q[i]
+        s[j, 1] = ref[j, 1] + q[i + 1]
+        s[j, 2] = ref[j, 2] + q[i + 2]
+        s[j, 3] = qt[i]
+        s[j, 4] = qt[i + 1]
+        s[j, 5] = qt[i + 2]
+        s[j, 6] = math.cos(s[j, 2])
+        s[j, 7] = math.sin(s[j, 2])
+    return s
+
+
+@njit(cache=True)
+def _apply(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float) -> None:
+    """Add force (fx, fy) acting at world point (px, py) to node ``node`` (force and moment about the node)."""
+    if node < 0:
+        return
+    out[3 * node] += fx
+    out[3 * node + 1] += fy
+    out[3 * node + 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx
+
+
+@njit(cache=True)
+def _point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[float, float]:
+    """Velocity of the body point at world (px, py) of node ``node`` (zero for the ground)."""
+    if node < 0:
+        return 0.0, 0.0
+    w = s[node, 5]
+    return s[node, 3] - w * (py - s[node, 1]), s[node, 4] + w * (px - s[node, 0])
+
+
+@njit(cache=True)
+def chain_forces(
+    s: np.ndarray, out: np.ndarray, seg: np.ndarray, bend_offsets: np.ndarray, chain: np.ndarray
+) -> None:
+    """Isotropic joint springs between neighbours' rear (+h) and front (-h) joints, and bending springs.
+
+    ``chain`` = [half pitch h, joint stiffness, joint damping, bending stiffness, bending damping]; the bending
+    spring acts on the absolute relative angle plus ``bend_offsets`` (zero when the belt is straight)."""
+    h, k, d, kb, db = chain[0], chain[1], chain[2], chain[3], chain[4]
+    n = seg.shape[0]
+    for m in range(n):
+        a, b = seg[m], seg[(m + 1) % n]
+        rx, ry = s[a, 0] + h * s[a, 6], s[a, 1] + h * s[a, 7]  # rear joint of a
+        fx, fy = s[b, 0] - h * s[b, 6], s[b, 1] - h * s[b, 7]  # front joint of b
+        var, vay = _point_velocity(s, a, rx, ry)
+        vbx, vby = _point_velocity(s, b, fx, fy)
+        gx = k * (fx - rx) + d * (vbx - var)
+        gy = k * (fy - ry) + d * (vby - vay)
+        _apply(out, s, a, rx, ry, gx, gy)
+        _apply(out, s, b, fx, fy, -gx, -gy)
+        moment = kb * (s[b, 2] - s[a, 2] + bend_offsets[m]) + db * (s[b, 5] - s[a, 5])
+        out[3 * a + 2] += moment
+        out[3 * b + 2] -= moment
+
+
+@njit(cache=True)
+def _contact(
+    out: np.ndarray,
+    s: np.ndarray,
+    seg_node: int,
+    cx: float,
+    cy: float,
+    r: float,
+    holder: int,
+    hx: float,
+    hy: float,
+    reach: float,
+    k: float,
+    d: float,
+    mu: float,
+    v_reg: float,
+) -> None:
+    """Sphere (centre c, radius r, on ``seg_node``) against the holder point h at contact distance ``reach``."""
+    dx, dy = cx - hx, cy - hy
+    dist = math.sqrt(dx * dx + dy * dy)
+    gap = dist - reach
+    if gap >= 0.0 or dist <= 0.0:
+        return
+    nx, ny = dx / dist, dy / dist  # from the holder to the sphere
+    px, py = cx - r * nx, cy - r * ny  # contact point on the sphere's surface
+    vsx, vsy = _point_velocity(s, seg_node, px, py)
+    vhx, vhy = _point_velocity(s, holder, px, py)
+    vx, vy = vsx - vhx, vsy - vhy
+    vn = vx * nx + vy * ny
+    fn = -k * gap - d * vn
+    if fn <= 0.0:  # the damping would pull: no contact force (GeneralContact's keepContactWhilePenetrating=False)
+        return
+    tx, ty = vx - vn * nx, vy - vn * ny
+    vt = math.sqrt(tx * tx + ty * ty)
+    fx, fy = fn * nx, fn * ny
+    if vt > 0.0:
+        ft = mu * fn * min(vt / v_reg, 1.0) / vt
+        fx -= ft * tx
+        fy -= ft * ty
+    _apply(out, s, seg_node, px, py, fx, fy)
+    _apply(out, s, holder, px, py, -fx, -fy)
+
+
+@njit(cache=True)
+def _circle_center(s: np.ndarray, row: np.ndarray) -> tuple[float, float]:
+    node = int(row[C_NODE])
+    if node < 0:
+        return row[C_X], row[C_Y]
+    c, sn = s[node, 6], s[node, 7]
+    return s[node, 0] + c * row[C_X] - sn * row[C_Y], s[node, 1] + sn * row[C_X] + c * row[C_Y]
+
+
+@njit(cache=True)
+def _line_points(s: np.ndarray, row: np.ndarray) -> tuple[float, float, float, float]:
+    node = int(row[L_NODE])
+    if node < 0:
+        return row[L_AX], row[L_AY], row[L_BX], row[L_BY]
+    c, sn, ox, oy = s[node, 6], s[node, 7], s[node, 0], s[node, 1]
+    return (
+        ox + c * row[L_AX] - sn * row[L_AY],
+        oy + sn * row[L_AX] + c * row[L_AY],
+        ox + c * row[L_BX] - sn * row[L_BY],
+        oy + sn * row[L_BX] + c * row[L_BY],
+    )
+
+
+@njit(cache=True)
+def contact_forces(
+    s: np.ndarray,
+    out: np.ndarray,
+    seg: np.ndarray,
+    sphere: np.ndarray,
+    circles: np.ndarray,
+    lines: np.ndarray,
+    n_groups: int,
+    v_reg: float,
+) -> None:
+    """Every segment's joint sphere against the holder circles and, per rail polyline, its closest segment.
+
+    ``sphere`` = [half pitch h (the sphere sits at the front joint, local -h), sphere radius]."""
+    h, r = sphere[0], sphere[1]
+    centres = np.empty((circles.shape[0], 2))
+    for j in range(circles.shape[0]):
+        centres[j, 0], centres[j, 1] = _circle_center(s, circles[j])
+    ends = np.empty((lines.shape[0], 5))  # end points and 1 / length^2
+    for j in range(lines.shape[0]):
+        ends[j, 0], ends[j, 1], ends[j, 2], ends[j, 3] = _line_points(s, lines[j])
+        ends[j, 4] = 1.0 / ((ends[j, 2] - ends[j, 0]) ** 2 + (ends[j, 3] - ends[j, 1]) ** 2)
+    best = np.empty((n_groups, 4))  # per polyline: squared distance, closest point, line row
+    for m in range(seg.shape[0]):
+        i = seg[m]
+        cx, cy = s[i, 0] - h * s[i, 6], s[i, 1] - h * s[i, 7]
+        for j in range(circles.shape[0]):
+            reach = circles[j, C_RADIUS] + r
+            if abs(cx - centres[j, 0]) < reach and abs(cy - centres[j, 1]) < reach:
+                row = circles[j]
+                _contact(out, s, i, cx, cy, r, int(row[C_NODE]), centres[j, 0], centres[j, 1], reach,
+                         row[C_K], row[C_D], row[C_MU], v_reg)  # fmt: skip
+        best[:, 0] = np.inf
+        for j in range(lines.shape[0]):
+            ax, ay, bx, by = ends[j, 0], ends[j, 1], ends[j, 2], ends[j, 3]
+            if min(ax, bx) - r > cx or cx > max(ax, bx) + r or min(ay, by) - r > cy or cy > max(ay, by) + r:
+                continue  # the sphere is clear of this piece's box
+            ex, ey = bx - ax, by - ay
+            t = ((cx - ax) * ex + (cy - ay) * ey) * ends[j, 4]
+            t = min(max(t, 0.0), 1.0)
+            px, py = ax + t * ex, ay + t * ey
+            dist2 = (cx - px) ** 2 + (cy - py) ** 2
+            g = int(lines[j, L_GROUP])
+            if dist2 < best[g, 0]:
+                best[g, 0], best[g, 1], best[g, 2], best[g, 3] = dist2, px, py, j
+        for g in range(n_groups):
+            if best[g, 0] < r * r:
+                row = int(best[g, 3])
+                _contact(out, s, i, cx, cy, r, int(lines[row, L_NODE]), best[g, 1], best[g, 2], r,
+                         lines[row, L_K], lines[row, L_D], lines[row, L_MU], v_reg)  # fmt: skip
+
+
+@njit(cache=True)
+def track_forces(
+    q: np.ndarray,
+    qt: np.ndarray,
+    ref: np.ndarray,
+    idx: np.ndarray,
+    out: np.ndarray,
+    seg: np.ndarray,
+    bend_offsets: np.ndarray,
+    chain: np.ndarray,
+    sphere: np.ndarray,
+    circles: np.ndarray,
+    lines: np.ndarray,
+    n_groups: int,
+    v_reg: float,
+    weight_n: float,
+) -> None:
+    """All forces of the element into ``out`` (3 per element node): the segments' weight ``weight_n`` along
+    -Y, the chain (none if ``chain`` is empty) and the contacts."""
+    out[:] = 0.0
+    s = node_states(q, qt, ref, idx)
+    for m in range(seg.shape[0]):
+        out[3 * seg[m] + 1] -= weight_n
+    if chain.shape[0] > 0:
+        chain_forces(s, out, seg, bend_offsets, chain)
+    contact_forces(s, out, seg, sphere, circles, lines, n_groups, v_reg)

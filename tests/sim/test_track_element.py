@@ -1,0 +1,151 @@
+"""The compiled track element: its force laws one by one, and the same run as the Exudyn-item formulation."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from telasto.library.to_rig import thesis_type1_rig
+from telasto.sim import track_kernel as tk
+from telasto.sim.run import simulate
+from telasto.sim.settings import SimSettings
+
+K, D, MU, V_REG = 2.0e5, 300.0, 0.4, 0.1
+HALF, RADIUS = 0.036, 0.01
+
+
+def _forces(
+    poses: list[list[float]],
+    velocities: list[list[float]],
+    circles: list[list[float]] | None = None,
+    lines: list[list[float]] | None = None,
+    chain: list[float] | None = None,
+    seg: list[int] | None = None,
+    weight_n: float = 0.0,
+) -> np.ndarray:
+    """Kernel forces (n, 3) for nodes at absolute ``poses`` (reference = pose, displacement 0)."""
+    ref = np.array(poses, dtype=float)
+    n = len(poses)
+    out = np.zeros(3 * n)
+    seg_arr = np.array(seg if seg is not None else [0], dtype=np.int64)
+    angles = ref[seg_arr, 2]
+    rel = np.roll(angles, -1) - angles
+    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
+    tk.track_forces(
+        np.zeros(3 * n), np.array(velocities, dtype=float).ravel(), ref, np.arange(0, 3 * n, 3, dtype=np.int64),
+        out, seg_arr, offsets, np.array([HALF, *chain]) if chain else np.zeros(0), np.array([HALF, RADIUS]),
+        np.array(circles or np.zeros((0, 7)), dtype=float).reshape(-1, 7),
+        np.array(lines or np.zeros((0, 9)), dtype=float).reshape(-1, 9), 1, V_REG, weight_n,
+    )  # fmt: skip
+    return out.reshape(n, 3)
+
+
+def _floor(y: float = 0.0) -> list[float]:
+    """A ground line along X at height ``y`` (group 0)."""
+    return [-1.0, -1.0, y, 1.0, y, K, D, MU, 0.0]
+
+
+def test_sphere_on_floor_pushes_k_times_penetration_and_carries_the_weight() -> None:
+    pen = 1e-3  # the joint sphere sits at the front joint, local -HALF along the segment
+    f = _forces([[HALF, RADIUS - pen, 0.0]], [[0.0, 0.0, 0.0]], lines=[_floor()], weight_n=3.0)
+    assert f[0, 1] == pytest.approx(K * pen - 3.0, rel=1e-12)
+    assert f[0, 0] == pytest.approx(0.0, abs=1e-12)
+    assert f[0, 2] == pytest.approx(-HALF * K * pen, rel=1e-12)  # the force acts at the joint, not the centre
+
+
+def test_clear_sphere_and_separating_damping_give_no_force() -> None:
+    assert not np.any(_forces([[HALF, RADIUS + 1e-4, 0.0]], [[0.0, 0.0, 0.0]], lines=[_floor()]))
+    pen = 1e-4  # leaving fast: k pen - d v < 0 would pull, so no contact force (only pressing contacts)
+    f = _forces([[HALF, RADIUS - pen, 0.0]], [[0.0, 1.0, 0.0]], lines=[_floor()])
+    assert not np.any(f)
+
+
+@pytest.mark.parametrize("speed", [2.0, 0.5 * V_REG, -2.0])
+def test_sliding_friction_opposes_the_slip_and_is_regularised_below_v_reg(speed: float) -> None:
+    pen = 1e-3
+    f = _forces([[HALF, RADIUS - pen, 0.0]], [[speed, 0.0, 0.0]], lines=[_floor()])
+    expected = -math.copysign(MU * K * pen * min(abs(speed) / V_REG, 1.0), speed)
+    assert f[0, 0] == pytest.approx(expected, rel=1e-9)
+
+
+def test_closest_piece_of_a_polyline_acts_once_at_a_vertex() -> None:
+    pen = 1e-3
+    split = [[-1.0, -1.0, 0.0, 0.0, 0.0, K, D, MU, 0.0], [-1.0, 0.0, 0.0, 1.0, 0.0, K, D, MU, 0.0]]
+    f = _forces([[HALF, RADIUS - pen, 0.0]], [[0.0, 0.0, 0.0]], lines=split)  # joint exactly over the vertex
+    assert f[0, 1] == pytest.approx(K * pen, rel=1e-12)
+
+
+def test_wheel_contact_is_action_and_reaction_with_the_moment_balanced() -> None:
+    wheel_r, pen = 0.1, 2e-3
+    # segment joint sphere touching the top of a spinning wheel (node 1), the segment sliding along X
+    poses = [[HALF + 0.02, wheel_r + RADIUS - pen, 0.3], [0.0, 0.0, 0.0]]
+    poses[0][0] = HALF * math.cos(0.3)  # the joint sphere right above the wheel centre
+    poses[0][1] = wheel_r + RADIUS - pen + HALF * math.sin(0.3)
+    velocities = [[0.5, 0.0, 1.0], [0.0, 0.0, -3.0]]
+    wheel = [[1.0, 0.0, 0.0, wheel_r, K, D, MU]]
+    f = _forces(poses, velocities, circles=wheel)
+    assert f[1, 1] < -0.5 * K * pen  # pressed down (damping and friction aside)
+    assert abs(f[1, 2]) > 0.0  # the sliding friction spins the wheel
+    np.testing.assert_allclose(f[0, :2], -f[1, :2], rtol=1e-12)
+    moment = sum(f[i, 2] + poses[i][0] * f[i, 1] - poses[i][1] * f[i, 0] for i in range(2))
+    assert moment == pytest.approx(0.0, abs=1e-9 * np.abs(f).max())
+
+
+def _chain_energy(x: np.ndarray, k: float, kb: float, offsets: np.ndarray) -> float:
+    """Spring energy (J) of a closed loop of segments at poses ``x`` (n, 3): joints and bending springs."""
+    n, total = len(x), 0.0
+    for a in range(n):
+        b = (a + 1) % n
+        rear = x[a, :2] + HALF * np.array([math.cos(x[a, 2]), math.sin(x[a, 2])])
+        front = x[b, :2] - HALF * np.array([math.cos(x[b, 2]), math.sin(x[b, 2])])
+        total += 0.5 * k * float(np.sum((front - rear) ** 2)) + 0.5 * kb * (x[b, 2] - x[a, 2] + offsets[a]) ** 2
+    return total
+
+
+def test_chain_forces_are_the_gradient_of_the_spring_energy() -> None:
+    """Without damping the joint and bending forces are conservative: f = -dV/dq (central differences)."""
+    k, kb = 3.0e6, 5.0
+    rng = np.random.default_rng(1)
+    poses = np.array([[0.0, 0.0, 0.0], [2 * HALF, 0.0, 0.0], [HALF, 1.7 * HALF, 2.1]])  # a loop of three
+    offsets_ref = poses.copy()
+    poses = poses + rng.normal(scale=[2e-4, 2e-4, 0.02], size=(3, 3))
+    rel = np.roll(offsets_ref[:, 2], -1) - offsets_ref[:, 2]
+    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
+    f = _forces_at(poses, offsets_ref, k, kb)
+    grad = np.zeros_like(poses)
+    for i in range(3):
+        for c in range(3):
+            e = np.zeros_like(poses)
+            e[i, c] = 1e-7
+            grad[i, c] = (_chain_energy(poses + e, k, kb, offsets) - _chain_energy(poses - e, k, kb, offsets)) / 2e-7
+    np.testing.assert_allclose(f, -grad, rtol=1e-5, atol=1e-6 * np.abs(f).max())
+    assert np.abs(f[:, :2].sum(axis=0)).max() < 1e-9 * np.abs(f).max()  # internal forces: no net force
+
+
+def _forces_at(poses: np.ndarray, reference: np.ndarray, k: float, kb: float) -> np.ndarray:
+    """Kernel chain forces of the loop at ``poses``, displaced from ``reference`` (no contacts)."""
+    n = len(poses)
+    out = np.zeros(3 * n)
+    seg = np.arange(n, dtype=np.int64)
+    rel = np.roll(reference[:, 2], -1) - reference[:, 2]
+    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
+    tk.track_forces(
+        (poses - reference).ravel(), np.zeros(3 * n), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out,
+        seg, offsets, np.array([HALF, k, 0.0, kb, 0.0]), np.array([HALF, RADIUS]), np.zeros((0, 7)),
+        np.zeros((0, 9)), 1, V_REG, 0.0,
+    )  # fmt: skip
+    return out.reshape(n, 3)
+
+
+def test_compiled_element_reproduces_the_exudyn_item_formulation() -> None:
+    """Same laws, two implementations, on the thesis sled: mean sprocket torque of a 3 s run at 25 km/h
+    within 1 % (measured 0.35 %; 9 s runs at 10/25/50/80 km/h: within 0.2 %, docs/validation.md)."""
+    rig = thesis_type1_rig()
+    torques = {}
+    for element in ("compiled", "exudyn"):
+        settings = SimSettings(speed_kmh=25, end_time_s=3.0, window_s=(2.0, 3.0), track_element=element)
+        summary = simulate(rig, settings).summary
+        assert summary["status"] == "succeeded"
+        torques[element] = summary["mean_torque_nm"]
+    assert torques["compiled"] == pytest.approx(torques["exudyn"], rel=0.01)
