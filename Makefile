@@ -13,6 +13,7 @@ $(BIN)/python:
 
 install: $(BIN)/python
 	$(BIN)/pip install -q -e '.[test]'
+	$(BIN)/python -m telasto.sim.track_kernel  # compile the track kernel into numba's cache once
 	$(MAKE) frontend
 
 frontend:

@@ -229,3 +229,17 @@ def track_forces(
     if chain.shape[0] > 0:
         chain_forces(s, out, seg, bend_offsets, chain)
     contact_forces(s, out, seg, sphere, circles, lines, n_groups, v_reg)
+
+
+def warm_up() -> None:
+    """Compile (or load from numba's cache) the kernel once, so that a first run does not pay ~3 s for it."""
+    n = 1
+    track_forces(
+        np.zeros(3 * n), np.zeros(3 * n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64), np.zeros(3 * n),
+        np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(5), np.array([0.01, 0.01]), np.zeros((0, 7)),
+        np.zeros((0, 9)), 1, 0.1, 0.0,
+    )  # fmt: skip
+
+
+if __name__ == "__main__":
+    warm_up()
