@@ -91,9 +91,9 @@ def _wait_finished(served: Served, job_id: str) -> dict:
     pytest.fail(f"run {job_id} did not finish in {RUN_TIMEOUT_S} s")
 
 
-def _submit(served: Served, speed_kmh: float) -> str:
-    body = {"assembly": ASSEMBLY, "revision": None, "speed_kmh": speed_kmh, "end_time_s": RUN_END_S,
-            "window_s": [RUN_END_S / 2, RUN_END_S], "priority": 0}  # fmt: skip
+def _submit(served: Served, speed_kmh: float, end_time_s: float = RUN_END_S) -> str:
+    body = {"assembly": ASSEMBLY, "revision": None, "speed_kmh": speed_kmh, "end_time_s": end_time_s,
+            "window_s": [end_time_s / 2, end_time_s], "priority": 0}  # fmt: skip
     response = httpx.post(f"{served.url}/api/jobs", json=body, timeout=30)
     assert response.status_code == 202, response.text
     return str(response.json()["id"])
@@ -181,7 +181,9 @@ def _check_run_page(page: object, served: Served, job_id: str) -> None:
 
 def test_two_runs_compared_side_by_side(served: Served) -> None:
     _require_api(served, "/api/jobs", "jobs REST API")
-    first, second = _submit(served, 15.0), _submit(served, 30.0)
+    # the second run simulates longer, so that it is still queued or running when its page opens (the compiled
+    # track element runs a RUN_END_S run in well under the browser's start-up)
+    first, second = _submit(served, 15.0), _submit(served, 30.0, 6 * RUN_END_S)
     with chromium() as browser:
         page = browser.new_page(viewport=VIEWPORT)
         page.set_default_timeout(RUN_TIMEOUT_S * 1000)
