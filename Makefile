@@ -13,7 +13,8 @@ $(BIN)/python:
 
 install: $(BIN)/python
 	$(BIN)/pip install -q -e '.[test]'
-	$(BIN)/python -m telasto.sim.track_kernel  # compile the track kernel into numba's cache once
+	$(BIN)/python -m telasto.sim.track_kernel  # compile the track and snow kernels into numba's cache once
+	$(BIN)/python -m telasto.sim.vehicle.snow_kernel
 	$(MAKE) frontend
 
 frontend:

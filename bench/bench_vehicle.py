@@ -2,10 +2,12 @@
 
 Prints a markdown table (wall and CPU seconds per simulated second, status and the main outputs) for the
 seeded thesis sled, next to the type-1 rig (``--type1-speeds``), and notes the machine. Wall time is noisy
-on a shared machine, so the process CPU time is printed too. The vehicle runs ramp the target speed at
-``--accel`` m/s^2 after the 0.5 s settle and hold it for ``--hold`` s (the thesis controller's 3 s step to
-50 km/h asks more thrust than the snow gives and more belt tension than the Table 1 fit covers: the belt
-tears, docs/vehicle.md); the type-1 runs use ``--end-time`` with the default step.
+on a shared machine, so the run's CPU time is printed too, whole and split into the part before the
+solve (checks, build, loading the compiled kernel: "build CPU s") and the solve per simulated second.
+The vehicle runs ramp the target speed at ``--accel`` m/s^2 after the 0.5 s settle and hold it for
+``--hold`` s (the thesis controller's 3 s step to 50 km/h asks more thrust than the snow gives and more
+belt tension than the Table 1 fit covers: the belt tears, docs/vehicle.md); the type-1 runs use
+``--end-time`` with the default step.
 
     .venv/bin/python bench/bench_vehicle.py [--accel 2] [--hold 3] [--snow-speeds 10,25,50,80]
         [--road-speed 20] [--type1-speeds 25] [--end-time 6]
@@ -47,15 +49,16 @@ def run_row(label: str, speed: float, args: argparse.Namespace) -> str:
         )
     else:
         settings = vehicle_settings(speed, args.accel, args.hold)
-    cpu, wall = time.process_time(), time.perf_counter()
+    wall = time.perf_counter()
     if label == "type 1":
         result = simulate(thesis_type1_rig(), settings)
     else:
         result = simulate_vehicle(
             seed_vehicle_rig("thesis-sled-snow" if label == "type 3" else "thesis-sled"), settings
         )
-    cpu, wall = time.process_time() - cpu, time.perf_counter() - wall
+    wall = time.perf_counter() - wall
     s = result.summary
+    cpu, build = s["cpu_time_s"], s["build_cpu_s"]
     sim = s["sim_time_s"] or 1e-9
     status = (
         s["status"]
@@ -64,7 +67,7 @@ def run_row(label: str, speed: float, args: argparse.Namespace) -> str:
     )
     return (
         f"| {label} | {speed:g} | {settings.end_time_s:.1f} | {status} | {_fmt(s.get('step_s'))} | {wall / sim:.2f} | "
-        f"{cpu / sim:.2f} | "
+        f"{cpu / sim:.2f} | {build:.2f} | {(cpu - build) / sim:.2f} | "
         f"{_fmt(s['mean_torque_nm'])} | {_fmt(s['mean_speed_kmh'])} | {_fmt(s.get('slip'))} | "
         f"{_fmt(s.get('max_sinkage_mm'))} | {_fmt(s.get('pitch_deg'))} |"
     )
@@ -86,10 +89,10 @@ def main() -> None:
         f"\n### Full vehicle, cost per simulated second (ramp {args.accel:g} m/s^2, hold {args.hold:g} s)\n"
     )
     print(
-        "| rig | speed km/h | sim s | status | step s | wall s / sim s | CPU s / sim s | mean torque Nm | "
-        "vehicle km/h | slip | max sinkage mm | pitch deg |"
+        "| rig | speed km/h | sim s | status | step s | wall s / sim s | CPU s / sim s | build CPU s | "
+        "solve CPU s / sim s | mean torque Nm | vehicle km/h | slip | max sinkage mm | pitch deg |"
     )
-    print("|---|---|---|---|---|---|---|---|---|---|---|---|")
+    print("|---" * 14 + "|")
     rows = [("type 3", float(v)) for v in args.snow_speeds.split(",") if v]
     rows += [("type 2", args.road_speed)] + [("type 1", float(v)) for v in args.type1_speeds.split(",") if v]
     for label, speed in rows:

@@ -67,5 +67,6 @@ def test_short_sweep_prints_json_and_writes_csv(tmp_path: Path, capsys: pytest.C
             and s["sim_time_s"] == pytest.approx(0.2, abs=1e-3)
         )
         assert {"mean_torque_nm", "mean_speed_kmh", "power_w", "wall_time_s"} <= s.keys()
+        assert 0.0 < s["build_cpu_s"] < s["cpu_time_s"]  # the build is part of the run's CPU time
         header = Path(s["out"]).read_text().splitlines()[0]
         assert header.startswith('"time_s","sprocket_torque_nm"')

@@ -23,6 +23,7 @@ def _forces(
     chain: list[float] | None = None,
     seg: list[int] | None = None,
     weight_n: float = 0.0,
+    seg_loads: list[list[float]] | None = None,
 ) -> np.ndarray:
     """Kernel forces (n, 3) for nodes at absolute ``poses`` (reference = pose, displacement 0)."""
     ref = np.array(poses, dtype=float)
@@ -37,6 +38,7 @@ def _forces(
         out, seg_arr, offsets, np.array([HALF, *chain]) if chain else np.zeros(0), np.array([HALF, RADIUS]),
         np.array(circles or np.zeros((0, 7)), dtype=float).reshape(-1, 7),
         np.array(lines or np.zeros((0, 9)), dtype=float).reshape(-1, 9), 1, V_REG, weight_n,
+        np.array(seg_loads or np.zeros((len(seg_arr), 3)), dtype=float).reshape(-1, 3),
     )  # fmt: skip
     return out.reshape(n, 3)
 
@@ -52,6 +54,15 @@ def test_sphere_on_floor_pushes_k_times_penetration_and_carries_the_weight() -> 
     assert f[0, 1] == pytest.approx(K * pen - 3.0, rel=1e-12)
     assert f[0, 0] == pytest.approx(0.0, abs=1e-12)
     assert f[0, 2] == pytest.approx(-HALF * K * pen, rel=1e-12)  # the force acts at the joint, not the centre
+
+
+def test_segment_loads_reach_only_their_segment_node() -> None:
+    # two nodes, only node 1 a segment: the ground's (snow's) loads on it are added as they are, on top of
+    # the weight; the holder node 0 gets nothing (no contacts, no chain)
+    poses = [[0.0, 5.0, 0.0], [0.3, 5.0, 0.2]]
+    f = _forces(poses, [[0.0] * 3] * 2, seg=[1], weight_n=2.0, seg_loads=[[7.0, -11.0, 0.5]])
+    assert f[1].tolist() == pytest.approx([7.0, -13.0, 0.5], rel=1e-15)
+    assert not np.any(f[0])
 
 
 def test_clear_sphere_and_separating_damping_give_no_force() -> None:
@@ -133,7 +144,7 @@ def _forces_at(poses: np.ndarray, reference: np.ndarray, k: float, kb: float) ->
     tk.track_forces(
         (poses - reference).ravel(), np.zeros(3 * n), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out,
         seg, offsets, np.array([HALF, k, 0.0, kb, 0.0]), np.array([HALF, RADIUS]), np.zeros((0, 7)),
-        np.zeros((0, 9)), 1, V_REG, 0.0,
+        np.zeros((0, 9)), 1, V_REG, 0.0, np.zeros((n, 3)),
     )  # fmt: skip
     return out.reshape(n, 3)
 

@@ -24,6 +24,7 @@ SUMMARY_KEYS = (
     "sim_time_s",
     "wall_time_s",
     "cpu_time_s",
+    "build_cpu_s",
     "steps",
     "step_s",
     "diverged_at_s",

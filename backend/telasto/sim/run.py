@@ -111,6 +111,7 @@ def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback
     started = time.perf_counter()
     cpu_started = time.process_time()
     built = build_model(rig, settings)
+    build_cpu_s = time.process_time() - cpu_started
     recorder = Recorder(built, on_progress, started)
     built.mbs.SetPreStepUserFunction(recorder.pre_step)
     error = solve(built.mbs, simulation_settings(built), settings.integrator)
@@ -123,6 +124,7 @@ def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback
         built, series, status, cause, recorder.last_time_s, wall, recorder.steps, recorder.diverged_at_s
     )
     summary["cpu_time_s"] = time.process_time() - cpu_started  # wall time is noisy on a shared machine
+    summary["build_cpu_s"] = build_cpu_s  # of cpu_time_s: the checks, the build and loading the compiled kernel
     summary["step_s"] = stable_step_s(rig, settings)
     summary["notes"] = list(built.notes)
     summary["max_path_deviation_mm"] = recorder.max_deviation_m * 1e3

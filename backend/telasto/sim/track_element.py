@@ -8,7 +8,8 @@ kernel once per right-hand-side evaluation. It holds exactly the laws of the Exu
 - joint sphere (radius half the belt thickness) at every segment's front joint;
 - wheels and the sprocket rim as circles, one circle per sprocket tooth on the pitch circle;
 - the rail's sliding surface and the clip guide as polylines (per polyline, the closest piece acts);
-- the segments' weight (instead of one Exudyn load per segment);
+- the segments' weight (instead of one Exudyn load per segment) and the loads a ground sets on them
+  (``seg_loads``: the snow's, refreshed every few steps);
 - IMPACT mapped onto the linear law at the damping depth (``contacts.linear_contact``), each holder's own
   dynamic friction coefficient, friction regularised below the rail's stiction transition velocity.
 """
@@ -42,6 +43,7 @@ class TrackElement:
     v_reg: float
     weight_n: float
     ref: np.ndarray = field(init=False)
+    seg_loads: np.ndarray = field(init=False)  # (n_seg, 3) X, Y, moment: loads the ground sets (snow)
     bend_offsets: np.ndarray = field(init=False)
     idx: np.ndarray = field(init=False)
     out: np.ndarray = field(init=False)
@@ -52,6 +54,7 @@ class TrackElement:
         self.ref = np.array([mbs.GetNode(n)["referenceCoordinates"] for n in self.nodes], dtype=float)
         self.idx = np.array([mbs.GetNodeODE2Index(n) for n in self.nodes], dtype=np.int64)
         self.out = np.zeros(3 * len(self.nodes))
+        self.seg_loads = np.zeros((len(self.seg), 3))
         self.bend_offsets = _bend_offsets(self.ref[self.seg, 2])
         self._system = mbs.systemData
 
@@ -59,7 +62,7 @@ class TrackElement:
         """Generalized forces (3 per element node) at the system state ``q``, ``qt``."""
         tk.track_forces(
             q, qt, self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere,
-            self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n,
+            self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads,
         )  # fmt: skip
         return self.out
 

@@ -219,13 +219,18 @@ def track_forces(
     n_groups: int,
     v_reg: float,
     weight_n: float,
+    seg_loads: np.ndarray,
 ) -> None:
     """All forces of the element into ``out`` (3 per element node): the segments' weight ``weight_n`` along
-    -Y, the chain (none if ``chain`` is empty) and the contacts."""
+    -Y and their loads ``seg_loads`` (n_seg, 3: X, Y, moment; the snow's, else zero), the chain (none if
+    ``chain`` is empty) and the contacts."""
     out[:] = 0.0
     s = node_states(q, qt, ref, idx)
     for m in range(seg.shape[0]):
-        out[3 * seg[m] + 1] -= weight_n
+        k = 3 * seg[m]
+        out[k] += seg_loads[m, 0]
+        out[k + 1] += seg_loads[m, 1] - weight_n
+        out[k + 2] += seg_loads[m, 2]
     if chain.shape[0] > 0:
         chain_forces(s, out, seg, bend_offsets, chain)
     contact_forces(s, out, seg, sphere, circles, lines, n_groups, v_reg)
@@ -237,7 +242,7 @@ def warm_up() -> None:
     track_forces(
         np.zeros(3 * n), np.zeros(3 * n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64), np.zeros(3 * n),
         np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(5), np.array([0.01, 0.01]), np.zeros((0, 7)),
-        np.zeros((0, 9)), 1, 0.1, 0.0,
+        np.zeros((0, 9)), 1, 0.1, 0.0, np.zeros((n, 3)),
     )  # fmt: skip
 
 

@@ -129,7 +129,7 @@ def janosi_hanamoto_shear_pa(
     ``shear_displacement`` is j in m (not the slip), ``shear_modulus_k_m`` is K in m (> 0).
     """
     strength = shear_strength_pa(pressure_pa, cohesion_pa, friction_angle_rad)
-    return strength * -np.expm1(-np.asarray(shear_displacement, dtype=float) / shear_modulus_k_m)  # type: ignore
+    return strength * -np.expm1(-shear_displacement / shear_modulus_k_m)  # type: ignore
 
 
 def hump_shear_pa(

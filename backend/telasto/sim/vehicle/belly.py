@@ -94,6 +94,8 @@ class BellyContact:
         self.belly = rig.belly
         self.centres, self.lengths, self.tangents = belly_cells(rig.belly)
         self.local = self.centres - np.asarray(rig.chassis.cm)
+        cm = rig.chassis.cm
+        self._corners = [(x - cm[0], z - cm[1]) for x, z in rig.belly.points]  # plain floats: tested every step
         self.force = mbs.AddLoad(eii.LoadForceVector(markerNumber=chassis_marker, loadVector=[0.0, 0.0, 0.0]))
         self.torque = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=chassis_marker, loadVector=[0.0, 0.0, 0.0]))
         self.totals_now = [0.0, 0.0, 0.0]  # drag (+x) N, vertical N, contact length m
@@ -107,11 +109,12 @@ class BellyContact:
         self._node, self._cm0, self._pitch0 = chassis_index, placed_cm, pitch_rad
 
     def lowest_z_m(self, q: np.ndarray) -> float:
-        """Height (m) of the lowest cell centre in the current state (a cheap test before ``cells``)."""
+        """Height (m) of the plate's lowest corner in the current state, a cheap test before ``cells``: the
+        cell centres lie on the straight pieces between the corners, so none is lower."""
         i = self._node
         angle = self._pitch0 + float(q[i + 2])
-        z = self._cm0[1] + q[i + 1] + self.local[:, 0] * math.sin(angle) + self.local[:, 1] * math.cos(angle)
-        return float(np.min(z))
+        s, c = math.sin(angle), math.cos(angle)
+        return float(self._cm0[1] + q[i + 1]) + min(x * s + z * c for x, z in self._corners)
 
     def clear(self, mbs: Any) -> None:
         """No cell below the snow: no load (set once when the belly leaves the snow)."""

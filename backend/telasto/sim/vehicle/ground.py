@@ -2,7 +2,8 @@
 
 Side view, SI, telasto frame (x rearward, z up). Snow (type 3, thesis 3.1, 5.13): per track segment whose
 outer surface is below the snow surface, the terramechanics relations of ``telasto.terra`` (one
-implementation) give the loads, applied to the segments as force vectors once every few steps:
+implementation) give the loads, refreshed once every few steps by the compiled update (``snow_kernel.py``)
+and carried by the compiled track element (with ``track_element="exudyn"``: one Exudyn load per segment):
 
 * normal: Bekker pressure p(z) (eq. 6) on the segment area while the segment goes deeper than the rut the
   terrain remembers at its x (the deepest sinkage reached there so far); shallower than the rut the snow
@@ -19,20 +20,22 @@ The horizontal component of the normal force on an inclined segment is the track
 from __future__ import annotations
 
 import math
-from typing import TYPE_CHECKING, Any, cast
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
+from telasto.sim.vehicle import snow_kernel as sk
 from telasto.sim.vehicle.belly import BellyContact
 from telasto.sim.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 from telasto.terra import grousers, relations
 
 if TYPE_CHECKING:
+    from telasto.sim.track_element import TrackElement
     from telasto.sim.vehicle.model import VehicleModel
 
 RUT_CELL_M = 0.005  # resolution of the terrain memory along x
 FLAT_SIN = 0.1  # segments within ~6 deg of horizontal count as the flat contact (slip measurement)
-SNOW_EVERY_STEPS = 4  # snow loads are refreshed this often: 2.4 kHz, the controller's default period (docs/vehicle.md)
+SNOW_EVERY_STEPS = 2  # snow loads are refreshed every 2 steps (~4.8 kHz; every step costs +30 %, docs/vehicle.md)
 
 
 class NoBearingError(ValueError):
@@ -66,6 +69,25 @@ def check_bearing(rig: VehicleRig, weight_n: float) -> None:
         )
 
 
+def snow_params(rig: VehicleRig, x0_m: float) -> np.ndarray:
+    """The compiled update's parameter vector (``snow_kernel.P_*``): soil, surface, rut grid, belt geometry."""
+    snow = rig.terrain
+    assert isinstance(snow, SoftSoil)
+    s, tr = snow.soil, rig.track_system.track
+    phi = math.radians(s.friction_angle_deg)
+    limit = float(grousers.bulldozing_length_limit_m(tr.lug_height_m, phi))
+    bulldoze = bool(tr.lug_height_m > 0 and grousers.grousers_bulldoze(limit, tr.pitch_m))
+    values = {
+        sk.P_N: s.n, sk.P_KC: s.kc, sk.P_KPHI: s.kphi, sk.P_C: s.cohesion_pa, sk.P_PHI: phi,
+        sk.P_K: s.shear_modulus_k_m, sk.P_GAMMA: snow.unit_weight_n_m3, sk.P_SURFACE: snow.surface_z_m,
+        sk.P_REBOUND: snow.rebound_m, sk.P_X0: x0_m, sk.P_CELL: RUT_CELL_M, sk.P_RJ: 0.5 * tr.thickness_m,
+        sk.P_HALF: 0.5 * tr.pitch_m, sk.P_WIDTH: tr.width_m, sk.P_AREA: tr.width_m * tr.pitch_m,
+        sk.P_LUG: tr.lug_height_m, sk.P_BULLDOZE: float(bulldoze),
+    }  # fmt: skip
+    assert len(values) == sk.N_PARAMS
+    return np.array([values[k] for k in range(sk.N_PARAMS)], dtype=float)
+
+
 class SnowGround:
     """Per-segment snow loads with terrain memory; state: rut depth along x and each segment's j (m)."""
 
@@ -77,62 +99,57 @@ class SnowGround:
         front_marker: Any,
         box: tuple[np.ndarray, np.ndarray],
         chassis_marker: Any = None,
+        element: TrackElement | None = None,
     ) -> None:
+        """``element``: the compiled track element, which then carries the segment loads (else one Exudyn
+        load per segment at its outer point, ``bottoms``)."""
         import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 
         assert isinstance(rig.terrain, SoftSoil)
         self.rig, self.snow, self.soil = rig, rig.terrain, rig.terrain.soil
-        self.phi = math.radians(self.soil.friction_angle_deg)
         tr = rig.track_system.track
-        self.width, self.area = tr.width_m, tr.width_m * tr.pitch_m
-        self.half, self.r_j, self.lug = 0.5 * tr.pitch_m, 0.5 * tr.thickness_m, tr.lug_height_m
-        limit = float(grousers.bulldozing_length_limit_m(tr.lug_height_m, self.phi))
-        self.bulldoze = bool(tr.lug_height_m > 0 and grousers.grousers_bulldoze(limit, tr.pitch_m))
+        self.half = 0.5 * tr.pitch_m
         self.x0 = float(box[0][0])
         self.rut = np.zeros(int((box[1][0] - box[0][0]) / RUT_CELL_M) + 2)
+        self.par = snow_params(rig, self.x0)
         n = len(bottoms)
-        self.j, self.contact = np.zeros(n), np.zeros(n, dtype=bool)
-        self.forces = np.zeros((n, 2))
-        self.loads = [
+        self.j, self.contact = np.zeros(n), np.zeros(n, dtype=np.bool_)
+        self.loads, self._state = np.zeros((n, 3)), np.zeros((n, 5))  # (X, Y, moment), sk.S_* columns
+        self.element = element  # its ``seg_loads`` become ``self.loads`` at ``bind``
+        self._exudyn_loads = [] if element is not None else [
             mbs.AddLoad(eii.LoadForceVector(markerNumber=m, loadVector=[0.0, 0.0, 0.0])) for m in bottoms
-        ]
+        ]  # fmt: skip
         self.front_load = mbs.AddLoad(
             eii.LoadForceVector(markerNumber=front_marker, loadVector=[0.0, 0.0, 0.0])
         )
         self._ski_now = (0.0, 0.0)
-        self._state = (np.zeros(n), np.zeros(n), np.zeros(n), np.zeros(n))  # a, bottom x, depth, v_t
         self._last_t: float | None = None
         self._seg0 = self._front = 0
         self._reference = np.zeros((n, 3))
         self._front_ref = np.zeros(2)
         self.belly = None if rig.belly is None else BellyContact(mbs, rig, chassis_marker)
 
+    @property
+    def forces(self) -> np.ndarray:
+        """(n, 2) X, Y snow forces on the segments' outer points of the last update (N)."""
+        return self.loads[:, :2]
+
     def bind(self, model: VehicleModel) -> None:
         """Take the state indices after the system is assembled."""
         self._seg0 = model.mbs.GetNodeODE2Index(model.segment_nodes[0])
         self._front = model.mbs.GetNodeODE2Index(model.nodes["front"])
-        self._reference = model.segment_reference
+        self._reference = np.ascontiguousarray(model.segment_reference, dtype=float)
         self._front_ref = model.placement.point(self.rig.front.center)
+        if self.element is not None:  # the element reads the loads the update writes: no copy per step
+            self.loads = self.element.seg_loads
         if self.belly is not None:
             chassis = model.mbs.GetNodeODE2Index(model.nodes[CHASSIS])
             self.belly.bind(chassis, model.placement.point(self.rig.chassis.cm), model.placement.pitch_rad)
 
-    def pressure_pa(self, depth: np.ndarray, width: float) -> np.ndarray:
-        s = self.soil
-        return np.asarray(relations.bekker_pressure_pa(np.maximum(depth, 0.0), width, s.n, s.kc, s.kphi))
-
     def memory_pressure_pa(self, x: np.ndarray, depth: np.ndarray, width: float) -> np.ndarray:
         """Bekker pressure at sinkage ``depth`` where it is deeper than the rut remembered at ``x``; above the
         rut the elastic unload line over ``rebound_m``; nothing above the snow surface."""
-        rut = self.rut[self._cells(x)]
-        fresh = self.pressure_pa(depth, width)
-        unload = np.minimum(np.maximum(1.0 - (rut - depth) / self.snow.rebound_m, 0.0), 1.0)
-        reload = self.pressure_pa(rut, width) * unload
-        return np.where(depth > 0.0, np.where(depth >= rut, fresh, reload), 0.0)
-
-    def _cells(self, x: np.ndarray) -> np.ndarray:
-        # np.minimum/np.maximum: np.clip costs ~5x more on arrays this small (the update runs at 2.4 kHz)
-        return np.minimum(np.maximum(((x - self.x0) / RUT_CELL_M).astype(int), 0), len(self.rut) - 1)
+        return sk.memory_pressure(self.par, self.rut, np.asarray(x, dtype=float), np.asarray(depth, dtype=float), width)
 
     def apply(self, mbs: Any, t: float, step: int) -> None:
         """Refresh the segment, ski and belly loads (every ``SNOW_EVERY_STEPS`` steps); outputs wait for
@@ -143,55 +160,16 @@ class SnowGround:
         self._last_t = t
         q = np.asarray(mbs.systemData.GetODE2Coordinates(copy=False))
         qt = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
-        n = len(self.loads)
-        poses = self._reference + q[self._seg0 : self._seg0 + 3 * n].reshape(n, 3)
-        vel = qt[self._seg0 : self._seg0 + 3 * n].reshape(n, 3)
-        forces = self._segment_forces(poses, vel, dt)
-        for k in np.flatnonzero((forces != self.forces).any(axis=1)):
-            mbs.SetLoadParameter(self.loads[k], "loadVector", [forces[k, 0], forces[k, 1], 0.0])
-        self.forces = forces
+        sk.segment_snow(
+            q, qt, self._seg0, self._reference, self.par, self.rut, self.j, self.contact, dt, self.loads, self._state
+        )  # fmt: skip
+        if self.element is None:
+            for load, (fx, fz, _) in zip(self._exudyn_loads, self.loads, strict=True):
+                mbs.SetLoadParameter(load, "loadVector", [fx, fz, 0.0])
         self._ski_now = self._ski(q, qt)
         if self.belly is not None:
             self._belly(mbs, q, qt)
         mbs.SetLoadParameter(self.front_load, "loadVector", [self._ski_now[0], self._ski_now[1], 0.0])
-
-    def _segment_forces(self, poses: np.ndarray, vel: np.ndarray, dt: float) -> np.ndarray:
-        """Loads (n, 2) on the segments' outer-surface points; updates j, the contact flags and the rut.
-
-        A segment's outward normal is (sin a, -cos a) (down on the lower run), its tangent (cos a, sin a)."""
-        s = self.soil
-        a = poses[:, 2]
-        sin_a, cos_a = np.sin(a), np.cos(a)
-        bottom_x, bottom_z = poses[:, 0] + self.r_j * sin_a, poses[:, 1] - self.r_j * cos_a
-        depth = self.snow.surface_z_m - bottom_z
-        p = np.where(cos_a > 0.5, self.memory_pressure_pa(bottom_x, depth, self.width), 0.0)  # facing down
-        contact = p > 0.0
-        # belt slip speed over the ground along the tangent: v . t + omega r_j (the outer surface's spin)
-        v_t = vel[:, 0] * cos_a + vel[:, 1] * sin_a + vel[:, 2] * self.r_j
-        self.j = np.where(contact, np.where(self.contact, self.j, 0.0) + v_t * dt, 0.0)
-        self.contact = contact
-        tau = relations.janosi_hanamoto_shear_pa(
-            p, np.abs(self.j), s.cohesion_pa, self.phi, s.shear_modulus_k_m
-        )
-        shear = np.asarray(tau) * self.area * contact
-        if self.bulldoze:  # a lug pushing its own wedge cannot pass more than its passive force (eq. 16)
-            cap = grousers.grouser_force_per_width_n_per_m(
-                self.lug,
-                self.snow.unit_weight_n_m3,
-                cast(Any, p),
-                s.cohesion_pa,
-                self.phi,  # element-wise
-            )
-            shear = np.minimum(shear, np.asarray(cap) * self.width)
-        push, drag = p * self.area, np.sign(self.j) * shear
-        forces = np.empty((len(a), 2))
-        forces[:, 0] = -push * sin_a - drag * cos_a
-        forces[:, 1] = push * cos_a - drag * sin_a
-        self._state = (a, bottom_x, depth, v_t)
-        if contact.any():
-            bottom = np.column_stack([bottom_x[contact], bottom_z[contact]])
-            self._remember(bottom, np.column_stack([cos_a[contact], sin_a[contact]]), self.half)
-        return forces
 
     def _belly(self, mbs: Any, q: np.ndarray, qt: np.ndarray) -> None:
         """Belly cells below the snow: memory pressure on the plate's width, then the chassis load, then the rut."""
@@ -208,33 +186,21 @@ class SnowGround:
         self._remember(centres[wet], tangents[wet], 0.5 * float(np.max(self.belly.lengths)))
 
     def _remember(self, bottom: np.ndarray, tangent: np.ndarray, half: float) -> None:
-        """Keep the deepest sinkage reached under each pressing segment's (cell's) length (the rut)."""
-        if len(bottom) == 0:
-            return
-        offsets = np.arange(-half, half + 1e-12, RUT_CELL_M)
-        pts = bottom[:, None, :] + offsets[None, :, None] * tangent[:, None, :]
-        depth = (self.snow.surface_z_m - pts[..., 1]).ravel()
-        np.maximum.at(self.rut, self._cells(pts[..., 0].ravel()), depth)
+        """Keep the deepest sinkage reached under each pressing cell's length (the rut)."""
+        sk.remember_all(self.par, self.rut, np.ascontiguousarray(bottom), np.ascontiguousarray(tangent), half)
 
     def _ski(self, q: np.ndarray, qt: np.ndarray) -> tuple[float, float]:
         """(x, z) force of the snow on the skis: Bekker pressure on the plates, compaction resistance backwards."""
-        f, s = self.rig.front, self.soil
+        f = self.rig.front
         if f.kind != "skis":
             return 0.0, 0.0
         z = self._front_ref[1] + float(q[self._front + 1]) - f.radius_m
-        depth = max(self.snow.surface_z_m - z, 0.0)
-        if depth == 0.0:  # skis above the snow (plain floats: this runs at the update rate)
-            return 0.0, 0.0
-        pressure = float(relations.bekker_pressure_pa(depth, f.ski_width_m, s.n, s.kc, s.kphi))
-        lift = f.count * f.ski_width_m * f.ski_length_m * pressure
-        drag = f.count * float(relations.compaction_resistance_n(depth, f.ski_width_m, s.n, s.kc, s.kphi))
-        # opposes the ski's motion; regularised over 0.1 m/s so a standing sled sees no chattering drag
-        return drag * min(max(-float(qt[self._front]) / 0.1, -1.0), 1.0), lift
+        return sk.ski_forces(self.par, f.count, f.ski_width_m, f.ski_length_m, z, float(qt[self._front]))
 
     def totals(self) -> list[float]:
         """Track (normal, thrust, resistance) N, deepest sinkage mm, ski (lift, drag) N, contact length mm,
         mean slip speed of the belt over the snow (m/s, rearward); of the last update."""
-        a, bottom_x, depth, v_t = self._state
+        a, bottom_x, depth, v_t = (self._state[:, k] for k in (sk.S_A, sk.S_BX, sk.S_DEPTH, sk.S_VT))
         contact, forces, ski = self.contact, self.forces, self._ski_now
         normal = np.column_stack([np.sin(a), -np.cos(a)])
         pressure_x = np.sum(forces * normal, axis=1) * normal[:, 0]  # x part of the normal (pressure) load

@@ -212,13 +212,15 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     else:
         gc = add_vehicle_contact(mbs, rig, wrap, handles, box, phase)
     keep_alive.append(gc)
+    element = gc if isinstance(gc, TrackElement) else None
     if isinstance(rig.terrain, SoftSoil):
-        ground_loads: Any = SnowGround(mbs, rig, bottoms, parts.front, box, b.frame(CHASSIS, rig.chassis.cm))
+        chassis = b.frame(CHASSIS, rig.chassis.cm)
+        ground_loads: Any = SnowGround(mbs, rig, bottoms, parts.front, box, chassis, element)
     else:
         ground_loads = RoadGround(mbs, rig, bottoms, parts.front)
     mbs.Assemble()
-    if isinstance(gc, TrackElement):
-        gc.bind(mbs)
+    if element is not None:
+        element.bind(mbs)
     model = VehicleModel(
         system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
         segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,

@@ -44,6 +44,7 @@ def simulate_vehicle(
         check_bearing(rig, total_mass_kg(rig) * rig.track_system.gravity_m_s2)
     settings = settings.model_copy(update={"step_s": vehicle_step_s(rig, settings)})
     model = build_vehicle(rig, settings)
+    build_cpu_s = time.process_time() - cpu_started
     recorder = VehicleRecorder(model)
     progress = _Progress(on_progress, settings, started)
 
@@ -62,6 +63,7 @@ def simulate_vehicle(
     series = recorder.series()
     summary = summarize_vehicle(model, series, status, cause, recorder, time.perf_counter() - started)
     summary["cpu_time_s"] = time.process_time() - cpu_started
+    summary["build_cpu_s"] = build_cpu_s  # of cpu_time_s: the checks, the build and loading the compiled kernel
     return SimResult(
         status=cast(Status, status),
         summary=summary,
