@@ -15,6 +15,29 @@ K, D, MU, V_REG = 2.0e5, 300.0, 0.4, 0.1
 HALF, RADIUS = 0.036, 0.01
 
 
+def _kernel(
+    reference: np.ndarray,
+    displacement: np.ndarray,
+    velocities: np.ndarray,
+    seg: np.ndarray,
+    chain: np.ndarray,
+    circles: np.ndarray,
+    lines: np.ndarray,
+    weight_n: float,
+    seg_loads: np.ndarray,
+) -> np.ndarray:
+    """Kernel forces (n, 3) of nodes at ``reference`` + ``displacement``; bend offsets from the reference."""
+    n = len(reference)
+    out = np.zeros(3 * n)
+    rel = np.roll(reference[seg, 2], -1) - reference[seg, 2]
+    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
+    tk.track_forces(
+        displacement.ravel(), velocities.ravel(), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out, seg,
+        offsets, chain, np.array([HALF, RADIUS]), circles, lines, 1, V_REG, weight_n, seg_loads,
+    )  # fmt: skip
+    return out.reshape(n, 3)
+
+
 def _forces(
     poses: list[list[float]],
     velocities: list[list[float]],
@@ -27,20 +50,14 @@ def _forces(
 ) -> np.ndarray:
     """Kernel forces (n, 3) for nodes at absolute ``poses`` (reference = pose, displacement 0)."""
     ref = np.array(poses, dtype=float)
-    n = len(poses)
-    out = np.zeros(3 * n)
     seg_arr = np.array(seg if seg is not None else [0], dtype=np.int64)
-    angles = ref[seg_arr, 2]
-    rel = np.roll(angles, -1) - angles
-    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
-    tk.track_forces(
-        np.zeros(3 * n), np.array(velocities, dtype=float).ravel(), ref, np.arange(0, 3 * n, 3, dtype=np.int64),
-        out, seg_arr, offsets, np.array([HALF, *chain]) if chain else np.zeros(0), np.array([HALF, RADIUS]),
+    return _kernel(
+        ref, np.zeros_like(ref), np.array(velocities, dtype=float), seg_arr,
+        np.array([HALF, *chain]) if chain else np.zeros(0),
         np.array(circles or np.zeros((0, 7)), dtype=float).reshape(-1, 7),
-        np.array(lines or np.zeros((0, 9)), dtype=float).reshape(-1, 9), 1, V_REG, weight_n,
+        np.array(lines or np.zeros((0, 9)), dtype=float).reshape(-1, 9), weight_n,
         np.array(seg_loads or np.zeros((len(seg_arr), 3)), dtype=float).reshape(-1, 3),
     )  # fmt: skip
-    return out.reshape(n, 3)
 
 
 def _floor(y: float = 0.0) -> list[float]:
@@ -137,16 +154,10 @@ def test_chain_forces_are_the_gradient_of_the_spring_energy() -> None:
 def _forces_at(poses: np.ndarray, reference: np.ndarray, k: float, kb: float) -> np.ndarray:
     """Kernel chain forces of the loop at ``poses``, displaced from ``reference`` (no contacts)."""
     n = len(poses)
-    out = np.zeros(3 * n)
-    seg = np.arange(n, dtype=np.int64)
-    rel = np.roll(reference[:, 2], -1) - reference[:, 2]
-    offsets = np.array([math.remainder(d, 2 * math.pi) for d in rel]) - rel
-    tk.track_forces(
-        (poses - reference).ravel(), np.zeros(3 * n), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out,
-        seg, offsets, np.array([HALF, k, 0.0, kb, 0.0]), np.array([HALF, RADIUS]), np.zeros((0, 7)),
-        np.zeros((0, 9)), 1, V_REG, 0.0, np.zeros((n, 3)),
+    return _kernel(
+        reference, poses - reference, np.zeros((n, 3)), np.arange(n, dtype=np.int64),
+        np.array([HALF, k, 0.0, kb, 0.0]), np.zeros((0, 7)), np.zeros((0, 9)), 0.0, np.zeros((n, 3)),
     )  # fmt: skip
-    return out.reshape(n, 3)
 
 
 def test_compiled_element_reproduces_the_exudyn_item_formulation() -> None:

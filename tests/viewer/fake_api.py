@@ -10,16 +10,21 @@ import json
 import threading
 import time
 from collections.abc import Iterator
+from contextlib import contextmanager
 from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
 import uvicorn
+from browser_tools import free_port  # tests/e2e, on the path through tests/viewer/conftest.py
 from fastapi import FastAPI, HTTPException
 from fastapi.responses import StreamingResponse
+from telasto.api.routers import pages
+from telasto.config import Settings
 from telasto.sim.rig import Type1Rig
 from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle_rig import VehicleRig
+from telasto.viewer import server as viewer_server
 
 HARDPOINTS = {
     "hpl_f_arm_to_frame": (262.13, -204.75, -13.115), "hpl_f_armaxle": (553.982, -112.0, -172.575),
@@ -202,3 +207,21 @@ class ServerThread:
     def stop(self) -> None:
         self.server.should_exit = True
         self.thread.join(timeout=10)
+
+
+@contextmanager
+def served(api: FakeApi) -> Iterator[tuple[str, viewer_server.ViewerHandle]]:
+    """The stand-in API with the page routes and a real viewer server on free local ports: (base URL, viewer
+    handle), both stopped on exit."""
+    api.app.include_router(pages.router)
+    port = free_port()
+    settings = Settings(host="127.0.0.1", port=port, viewer_port=free_port())
+    handle = viewer_server.start(settings)
+    api.app.state.viewer, api.app.state.settings = handle, settings
+    server = ServerThread(api.app, port)
+    server.start()
+    try:
+        yield f"http://127.0.0.1:{port}", handle
+    finally:
+        server.stop()
+        handle.stop()

@@ -11,13 +11,10 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import pytest
-from browser_tools import VIEWPORT, changed_pixels, chromium, free_port, screenshot, wait_for_canvas
-from fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, ServerThread, vehicle_run
-from telasto.api.routers import pages
-from telasto.config import Settings
+from browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, served, vehicle_run
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim.settings import SimSettings
-from telasto.viewer import server as viewer_server
 from telasto.viewer.wrap import wrap_for_view
 from viewer_rigs import make_rig
 
@@ -36,18 +33,8 @@ def stack() -> Iterator[Stack]:
     rig = make_rig(assembly_name="demo")
     settings = SimSettings(speed_kmh=20.0, end_time_s=1.0, window_s=(0.8, 1.0))
     api = FakeApi(rig, wrap_for_view(rig).poses, vehicle=vehicle_run(seed_vehicle_rig("thesis-sled"), settings))
-    api.app.include_router(pages.router)
-    port = free_port()
-    app_settings = Settings(host="127.0.0.1", port=port, viewer_port=free_port())
-    handle = viewer_server.start(app_settings)
-    api.app.state.viewer, api.app.state.settings = handle, app_settings
-    server = ServerThread(api.app, port)
-    server.start()
-    try:
-        yield Stack(f"http://127.0.0.1:{port}", api)
-    finally:
-        server.stop()
-        handle.stop()
+    with served(api) as (base_url, _):
+        yield Stack(base_url, api)
 
 
 def test_a_vehicle_run_is_drawn_and_replays(stack: Stack) -> None:

@@ -11,10 +11,8 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import pytest
-from browser_tools import VIEWPORT, changed_pixels, chromium, free_port, screenshot, wait_for_canvas
-from fake_api import FakeApi, ServerThread
-from telasto.api.routers import pages
-from telasto.config import Settings
+from browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from fake_api import FakeApi, served
 from telasto.viewer import server as viewer_server
 from telasto.viewer.wrap import wrap_for_view
 from viewer_rigs import make_rig
@@ -36,18 +34,8 @@ def stack() -> Iterator[Stack]:
     if outcome.poses is None:
         pytest.skip(f"needs the sim wrapper: {outcome.message}")
     api = FakeApi(rig, outcome.poses)
-    api.app.include_router(pages.router)
-    port = free_port()
-    settings = Settings(host="127.0.0.1", port=port, viewer_port=free_port())
-    handle = viewer_server.start(settings)
-    api.app.state.viewer, api.app.state.settings = handle, settings
-    server = ServerThread(api.app, port)
-    server.start()
-    try:
-        yield Stack(f"http://127.0.0.1:{port}", api, handle)
-    finally:
-        server.stop()
-        handle.stop()
+    with served(api) as (base_url, handle):
+        yield Stack(base_url, api, handle)
 
 
 def _open(browser: object, url: str) -> object:
