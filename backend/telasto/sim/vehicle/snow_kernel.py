@@ -38,8 +38,8 @@ for _formula in (
 (P_N, P_KC, P_KPHI, P_C, P_PHI, P_K, P_GAMMA, P_SURFACE, P_REBOUND, P_X0, P_CELL, P_RJ, P_HALF, P_WIDTH,
  P_AREA, P_LUG, P_BULLDOZE) = range(17)  # fmt: skip
 N_PARAMS = 17
-# per-segment state of the last update: angle, outer point x, depth below the surface, slip speed, pressure
-S_A, S_BX, S_DEPTH, S_VT, S_P = range(5)
+# per-segment state of the last update (what the outputs read): angle, outer point x, depth, slip speed
+S_A, S_BX, S_DEPTH, S_VT = range(4)
 
 
 @njit(cache=True)
@@ -149,7 +149,7 @@ def segment_snow(
         fx, fz = -push * sa - drag * ca, push * ca - drag * sa
         loads[m, 0], loads[m, 1] = fx, fz
         loads[m, 2] = r_j * sa * fz + r_j * ca * fx  # moment of the force at the outer point about the node
-        state[m, S_A], state[m, S_BX], state[m, S_DEPTH], state[m, S_VT], state[m, S_P] = a, bx, depth, v_t, p
+        state[m, S_A], state[m, S_BX], state[m, S_DEPTH], state[m, S_VT] = a, bx, depth, v_t
     for m in range(ref.shape[0]):
         if contact[m]:
             a = state[m, S_A]
@@ -163,7 +163,7 @@ def warm_up() -> None:
     par[P_N], par[P_CELL], par[P_REBOUND], par[P_K] = 1.0, 0.005, 0.005, 0.003
     segment_snow(
         np.zeros(3), np.zeros(3), 0, np.zeros((1, 3)), par, np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.bool_),
-        0.0, np.zeros((1, 3)), np.zeros((1, 5)),
+        0.0, np.zeros((1, 3)), np.zeros((1, 4)),
     )  # fmt: skip
     memory_pressure(par, np.zeros(2), np.zeros(1), np.zeros(1), 1.0)
     remember_all(par, np.zeros(2), np.zeros((1, 2)), np.array([[1.0, 0.0]]), 0.0)
