@@ -1,5 +1,6 @@
-# The telasto image of docker-compose.yml: the package installed from this checkout (uPlot and the example studies
-# are package data, so no npm step), the numba kernels compiled into the image's cache, a non-root user.
+# The telasto image of docker-compose.yml: the package installed from this checkout (the browser app of frontend/,
+# uPlot included, and the example studies are package data, so no npm step), the numba kernels compiled into the
+# image's cache, a non-root user.
 FROM python:3.11-slim
 
 # Exudyn's extension links libGL and libX11 (its OpenGL renderer is never opened here); numba may use libgomp.
@@ -17,6 +18,7 @@ WORKDIR /src
 COPY pyproject.toml setup.py MANIFEST.in README.md LICENSE ./
 COPY backend backend
 COPY jobs jobs
+COPY frontend frontend
 COPY examples examples
 RUN pip install /src && rm -rf /src
 

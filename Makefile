@@ -18,7 +18,7 @@ install: $(BIN)/python
 	$(BIN)/python -m telasto.sim.tooth_kernel
 	$(BIN)/python -m telasto.sim.vehicle.loss_kernel
 
-# Only to update the committed uPlot copy (backend/telasto/api/static/vendor) from npm; installing needs no npm.
+# Only to update the committed uPlot copy (frontend/static/vendor) from npm; installing needs no npm.
 frontend:
 	bash frontend/build.sh
 

@@ -1,10 +1,11 @@
 #!/usr/bin/env bash
-# Refreshes the committed browser assets in backend/telasto/api/static/vendor from the npm registry (the version
-# pinned in package.json). Only needed to update uPlot: the copies are committed and ship inside the package, so
-# neither `make install` nor a wheel nor the compose image needs npm. After running it, commit the vendor folder.
+# Refreshes the committed uPlot copy in frontend/static/vendor from the npm registry (the version pinned in
+# package.json). Only needed to update uPlot: the copy is committed and ships inside the package (setup.py maps
+# frontend/ to telasto.frontend), so neither `make install` nor a wheel nor the compose image needs npm. After
+# running it, commit the vendor folder.
 set -euo pipefail
 here=$(cd "$(dirname "$0")" && pwd)
-out="$here/../backend/telasto/api/static/vendor"
+out="$here/static/vendor"
 cd "$here"
 if [ ! -d node_modules ] || [ package.json -nt node_modules ]; then
   npm install --no-audit --no-fund --loglevel=error

@@ -32,6 +32,13 @@ def examples_dir() -> Path:
     return checkout if in_checkout() else PACKAGE_DIR / "examples" / "studies"
 
 
+def static_dir() -> Path:
+    """The browser app's assets served at ``/static/...`` (the pages' JS and CSS, the vendored uPlot):
+    ``frontend/static`` of the checkout (an editable install too), else the package data ``telasto/frontend/static``
+    of an installed wheel (setup.py maps ``frontend/`` to ``telasto.frontend``)."""
+    return REPO_ROOT / "frontend" / "static" if in_checkout() else PACKAGE_DIR / "frontend" / "static"
+
+
 class Settings(BaseSettings):
     """Everything a telasto process reads from its environment.
 

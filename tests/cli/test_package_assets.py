@@ -11,7 +11,7 @@ from pathlib import Path
 from telasto import config
 
 REPO = Path(__file__).resolve().parents[2]
-VENDOR = "backend/telasto/api/static/vendor"
+VENDOR = "frontend/static/vendor"
 
 
 def test_uplot_and_its_licence_are_committed_at_the_pinned_version() -> None:
@@ -30,6 +30,17 @@ def test_the_asset_check_runs_after_uplot_and_before_the_page() -> None:
     assert scripts.index("/static/vendor/uPlot.iife.min.js") + 1 == scripts.index("/static/js/assets_check.js")
     assert scripts.index("/static/js/assets_check.js") < scripts.index("/static/js/$page.js")
     assert 'src="/static/js/assets_check.js" defer' in layout  # deferred scripts run in document order
+
+
+def test_the_browser_app_has_one_home_in_frontend() -> None:
+    """The pages' JS and CSS and uPlot are served from frontend/static in a checkout; no second copy is tracked."""
+    assert config.static_dir() == REPO / "frontend" / "static"
+    tracked = subprocess.run(["git", "ls-files", "*.js", "*.css"], cwd=REPO, capture_output=True, text=True,
+                             check=True).stdout.split()  # fmt: skip
+    assert tracked and all(name.startswith(("frontend/static/", "tests/")) for name in tracked), tracked
+    layout = (REPO / "backend/telasto/api/templates/layout.html").read_text()
+    for src in re.findall(r'(?:src|href)="/static/([^"$]+)"', layout):
+        assert (config.static_dir() / src).is_file(), src
 
 
 def test_example_studies_are_found_in_the_checkout() -> None:

@@ -19,6 +19,7 @@ from pathlib import Path
 import httpx
 import pytest
 from e2e.browser_tools import VIEWPORT, chromium, free_port, screenshot
+from telasto import config
 
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
 
@@ -98,12 +99,19 @@ def served(installed: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterato
 
 
 def test_the_installed_package_runs_outside_the_checkout(installed: Path) -> None:
-    probe = "import telasto, telasto.config as c; print(telasto.__file__, c.in_checkout(), c.examples_dir())"
+    probe = ("import telasto, telasto.config as c; "
+             "print(telasto.__file__, c.in_checkout(), c.examples_dir(), c.static_dir())")
     done = subprocess.run([str(installed / "bin" / "python"), "-c", probe], cwd=installed.parent,
                           env=_outside_env(installed.parent), capture_output=True, text=True, timeout=120)  # fmt: skip
-    module, in_checkout, examples = done.stdout.split()
+    module, in_checkout, examples, static = done.stdout.split()
     assert str(installed) in module and str(REPO) not in module and in_checkout == "False"
     assert (Path(examples) / "thesis-sled.yaml").is_file()
+    # frontend/static, packaged as telasto/frontend/static: every asset the checkout has, and not its npm files
+    assert str(installed) in static and Path(static).parent.name == "frontend"
+    shipped = {p.relative_to(static).as_posix() for p in Path(static).rglob("*") if p.is_file()}
+    assert shipped == {p.relative_to(config.static_dir()).as_posix() for p in config.static_dir().rglob("*")
+                       if p.is_file()}  # fmt: skip
+    assert not list(Path(static).parent.glob("package*.json")) and not (Path(static).parent / "build.sh").exists()
 
 
 def test_a_run_succeeds_and_its_page_draws_a_plot(served: tuple[str, Path], installed: Path) -> None:
@@ -117,13 +125,15 @@ def test_a_run_succeeds_and_its_page_draws_a_plot(served: tuple[str, Path], inst
     assert (folder / "storage" / "telasto.db").is_file()  # storage in the working folder, not site-packages
     examples = httpx.get(f"{url}/api/studies/examples", timeout=10).json()
     assert "thesis-sled" in str(examples)
+    for asset in ("js/run.js", "css/app.css", "vendor/uPlot.LICENSE"):  # the URLs of a checkout
+        assert httpx.get(f"{url}/static/{asset}", timeout=10).status_code == 200, asset
     with chromium() as browser:
         page = browser.new_page(viewport=VIEWPORT)  # type: ignore[attr-defined]
         page.goto(f"{url}/runs/{job['id']}")
         page.locator("#plot-torque .uplot canvas").first.wait_for(timeout=60000)
         assert page.locator(".asset-error").count() == 0
         screenshot(page, "wheel-run-page")
-        vendor = next(installed.glob("lib/python*/site-packages/telasto/api/static/vendor/uPlot.iife.min.js"))
+        vendor = next(installed.glob("lib/python*/site-packages/telasto/frontend/static/vendor/uPlot.iife.min.js"))
         vendor.rename(vendor.with_suffix(".gone"))  # a broken install: the page must say so
         try:
             page.reload()

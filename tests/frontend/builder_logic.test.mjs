@@ -3,7 +3,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
   estimateSeconds, fmtDuration, jobCount, medianCost, parseNumbers, studyYaml, summaryLine, variantCount,
-} from "../../backend/telasto/api/static/js/builder_logic.js";
+} from "../../frontend/static/js/builder_logic.js";
 
 // The shipped example's grid (examples/studies/thesis-sled.yaml): 2 x 2 x 2 variants at 3 speeds.
 const EXAMPLE = {

@@ -1,9 +1,9 @@
-// node --test: the pure logic of the workbench pages (backend/telasto/api/static/js/logic.js).
+// node --test: the pure logic of the workbench pages (frontend/static/js/logic.js).
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
   applyEvent, newRecord, parseCsv, windowMean, thin, torqueSpeedCurves, overlayOverTime, describeChanges, parseIds, jobBody,
-} from "../../backend/telasto/api/static/js/logic.js";
+} from "../../frontend/static/js/logic.js";
 
 test("events fold into a record once, in order", () => {
   const record = newRecord();

@@ -1,7 +1,7 @@
-// node --test: the run page's loss budget bar (backend/telasto/api/static/js/loss_logic.js).
+// node --test: the run page's loss budget bar (frontend/static/js/loss_logic.js).
 import { test } from "node:test";
 import assert from "node:assert/strict";
-import { budgetSegments, familyOf, familyTotals, mechanismLabel } from "../../backend/telasto/api/static/js/loss_logic.js";
+import { budgetSegments, familyOf, familyTotals, mechanismLabel } from "../../frontend/static/js/loss_logic.js";
 
 const BUDGET = {
   motor_w: 1000, stored_change_w: -1, remainder_w: 3, remainder_pct: 0.3, window_s: [6, 9],

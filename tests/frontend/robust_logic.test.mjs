@@ -3,7 +3,7 @@ import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
   bandSeries, headlineEntry, scaleX, shortName, tornadoRows, whiskerRange, whiskerRows,
-} from "../../backend/telasto/api/static/js/robust_logic.js";
+} from "../../frontend/static/js/robust_logic.js";
 
 const CHANGES = [
   { variant: "big", speed_kmh: 25, median_change_pct: -9.1, p05_change_pct: -9.5, p95_change_pct: -8.0, p_cheaper: 1,

@@ -4,7 +4,7 @@ import assert from "node:assert/strict";
 import {
   changeMark, describeVariant, errorBar, fmtPct, groupRows, measurementQuery, parseWindows, plural, sprocketTorque, studyPending, nameParts,
   stateCounts, studyActive, studyCurves, validationCurves, validationRows, specHeaders, specPath, refusalOf, checkSummary,
-} from "../../backend/telasto/api/static/js/logic.js";
+} from "../../frontend/static/js/logic.js";
 
 test("a study polls while queued or running", () => {
   assert.equal(studyActive({ state: "queued" }), true);

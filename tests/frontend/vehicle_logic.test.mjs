@@ -1,9 +1,9 @@
-// node --test: the run page's "Vehicle" section logic (backend/telasto/api/static/js/vehicle_logic.js).
+// node --test: the run page's "Vehicle" section logic (frontend/static/js/vehicle_logic.js).
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
   MISSING, isVehicleRun, show, showPct, steadyCard, vehicleCards, vehiclePlots, plotSeries, plotData, hasValues,
-} from "../../backend/telasto/api/static/js/vehicle_logic.js";
+} from "../../frontend/static/js/vehicle_logic.js";
 
 const SNOW = {
   kind: "type3", motion_resistance_n: 308.1, drawbar_pull_n: 110.13, towing_force_n: 100, slip: 0.1234,

@@ -61,7 +61,7 @@ def test_the_image_comes_from_a_dockerfile_with_a_dockerignore() -> None:
     assert {".git", ".venv", ".env", "storage", "frontend/node_modules"} <= ignored  # no data, no secrets
     text = DOCKERFILE.read_text()
     copied = {line.split()[1] for line in text.splitlines() if line.startswith("COPY ") and len(line.split()) == 3}
-    assert {"backend", "jobs", "examples"} <= copied  # examples: packed by setup.py into the wheel's package data
+    assert {"backend", "jobs", "frontend", "examples"} <= copied  # frontend, examples: package data (setup.py)
     assert not [line for line in text.splitlines() if line.startswith("RUN") and "npm" in line]  # uPlot is committed
 
 

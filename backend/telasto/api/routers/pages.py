@@ -2,7 +2,8 @@
 
 Pages: ``/`` (design library), ``/runs``, ``/runs/{id}``, ``/compare``, ``/studies``, ``/studies/{id}`` (a
 friendly 404 page for an unknown study), ``/ensembles/{id}`` (a prediction band), ``/validation``, ``/terra``.
-Assets are served from ``telasto/api/static`` (vendor files built by ``frontend/build.sh``; no CDN).
+Assets are served from ``config.static_dir()``: ``frontend/static`` of the checkout, packaged as
+``telasto/frontend/static`` (the vendored uPlot refreshed by ``frontend/build.sh``; no CDN).
 ``/viewer/...`` relays HTTP and the websocket (with its ``viser-v<version>`` subprotocol) to the viser server,
 so the 3D view has the app's origin; the view's selection travels in the path: ``/viewer/job/<id>/``,
 ``/viewer/assembly/<name>/``.
@@ -27,13 +28,13 @@ from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse, Resp
 from telasto import __version__
 from telasto.api.deps import USER_HEADER, EngineDep, engine_of, request_token
 from telasto.api.page_access import PageLogin, PagePrincipal, can_see, connection_principal
-from telasto.config import get_settings
+from telasto.config import get_settings, static_dir
 
 router = APIRouter(include_in_schema=False)
 
 API_DIR = Path(__file__).resolve().parents[1]
-STATIC_DIR = API_DIR / "static"
-TEMPLATE_DIR = API_DIR / "templates"
+STATIC_DIR = static_dir()  # the browser app's source, frontend/static (see setup.py)
+TEMPLATE_DIR = API_DIR / "templates"  # server-side HTML, rendered here: it stays beside the code that fills it
 
 PAGES: dict[str, tuple[str, str]] = {  # page key -> (title, nav label)
     "library": ("Design library", "Library"),
@@ -137,7 +138,7 @@ def terra_page() -> str:
 
 @router.get("/static/{path:path}")
 def static_file(path: str) -> FileResponse:
-    """A file under ``api/static``; paths leaving that folder are refused."""
+    """A file under ``STATIC_DIR`` (``frontend/static``); paths leaving that folder are refused."""
     try:
         target = (STATIC_DIR / path).resolve()
         found = target.is_file() and STATIC_DIR.resolve() in target.parents
