@@ -132,6 +132,7 @@ def test_a_run_succeeds_and_its_page_draws_a_plot(served: tuple[str, Path], inst
         page.goto(f"{url}/runs/{job['id']}")
         page.locator("#plot-torque .uplot canvas").first.wait_for(timeout=60000)
         assert page.locator(".asset-error").count() == 0
+        page.locator("#plot-torque").scroll_into_view_if_needed()  # the plot itself in the picture, not the 3D box
         screenshot(page, "wheel-run-page")
         vendor = next(installed.glob("lib/python*/site-packages/telasto/frontend/static/vendor/uPlot.iife.min.js"))
         vendor.rename(vendor.with_suffix(".gone"))  # a broken install: the page must say so
