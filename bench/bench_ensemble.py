@@ -1,13 +1,18 @@
 """Benchmark: the shipped example study with ``uncertainty`` (issue 17.7) on N worker processes, in a scratch folder.
 
     .venv/bin/python bench/bench_ensemble.py [--samples 16] [--variants K] [--speeds 10,25,50] [--workers 2]
+        [--calibrate-to 25:12.673]
 
 Creates the example study (examples/studies/thesis-sled.yaml) with ``uncertainty: {samples, seed}`` in a fresh
 embedded database, optionally cut to its first K variants (the baseline always included) and fewer speeds,
 starts the workers, waits until every job (the nominal runs and every ensemble's) is final, and prints the
 machine, the job counts, the wall time and the mean job wall / CPU time. The last line is the time the full
 example (8 variants x 3 speeds x (16 + 1) runs) needs on the same workers at the measured mean job wall time:
-a projection from this run's jobs, labelled so. It takes minutes (a benchmark, no test).
+a projection from this run's jobs, labelled so. Then the robust comparison: per variant and speed the median
+paired power change (%), its 90 % interval and P(cheaper), and the ranking by power. With ``--calibrate-to``
+each baseline sample's tension is first fitted to that point and every variant reuses it (two more runs per
+sample; the loop moves the study on once the fits are in, as a read of ``/robust`` does). It takes minutes
+(a benchmark, no test).
 """
 
 from __future__ import annotations
@@ -41,7 +46,12 @@ def _spec(args: argparse.Namespace) -> Any:
     from telasto.studies.spec import UncertaintySpec
 
     spec = load_spec_file(EXAMPLE, confirm=True)
-    update: dict[str, Any] = {"uncertainty": UncertaintySpec(samples=args.samples, seed=args.seed), "confirm": True}
+    target = None
+    if args.calibrate_to:
+        speed, torque = (float(v) for v in args.calibrate_to.split(":"))
+        target = {"speed_kmh": speed, "torque_nm": torque}
+    uncertainty = UncertaintySpec.model_validate({"samples": args.samples, "seed": args.seed, "calibrate_to": target})
+    update: dict[str, Any] = {"uncertainty": uncertainty, "confirm": True}
     if args.speeds:
         update["speeds_kmh"] = [float(v) for v in args.speeds.split(",")]
     spec = spec.model_copy(update=update)
@@ -73,13 +83,50 @@ def run(args: argparse.Namespace) -> int:
         study_id = study.id
     start = time.monotonic()
     with _workers(args.workers):
-        while any(job.state in ("queued", "running") for job in _jobs()):
+        while _advance(study_id) or any(job.state in ("queued", "running") for job in _jobs()):
             time.sleep(args.poll)
             done = sum(job.state not in ("queued", "running") for job in _jobs())
             print(f"{time.monotonic() - start:7.0f} s  {done} jobs final", file=sys.stderr)
     wall = time.monotonic() - start
     _report(study_id, args, wall, _jobs())
+    _robust(study_id)
     return 0
+
+
+def _advance(study_id: int) -> bool:
+    """Move a calibrated study on once its fits are in; True while an ensemble still waits for them."""
+    from telasto.cli.study_cmds import _session
+    from telasto.db.models_studies import Study
+    from telasto.db.models_uncertainty import Ensemble
+    from telasto.uncertainty.study import advance_study
+
+    with _session(prepare=False) as session:
+        study = session.get(Study, study_id)
+        advance_study(session, study, "bench")
+        stages = [e.stage for e in session.query(Ensemble).filter(Ensemble.study_id == study_id)]
+    return any(stage != "running" for stage in stages)
+
+
+def _robust(study_id: int) -> None:
+    """The robust comparison: a row per variant and speed, then the ranking by power."""
+    from telasto.cli.study_cmds import _session
+    from telasto.db.models_studies import Study
+    from telasto.uncertainty.study import robust_comparison
+
+    with _session(prepare=False) as session:
+        robust = robust_comparison(session, session.get(Study, study_id))
+    print(f"robust comparison (samples {robust.get('samples')}, calibrate_to {robust.get('calibrate_to')}):")
+    heads = ("median %", "p05 %", "p95 %", "P(cheaper)")
+    print(f"  {'variant':<28} {'km/h':>5} " + " ".join(f"{h:>10}" for h in heads) + " pairs  verdict")
+    for e in robust["changes"]:
+        cells = [e.get(k) for k in ("median_change_pct", "p05_change_pct", "p95_change_pct")]
+        shown = [f"{'-' if v is None else f'{v:+.2f}':>10}" for v in cells]
+        p_cheaper = e.get("p_cheaper")
+        shown.append(f"{'-' if p_cheaper is None else f'{p_cheaper:.2f}':>10}")
+        print(f"  {e['variant']:<28} {e['speed_kmh']:>5g} {' '.join(shown)} {e['n_pairs']:>5}  {e['verdict']}")
+    print("ranking by power (mean over speeds of the median paired change):")
+    for place, r in enumerate(robust["ranking"], 1):
+        print(f"  {place}. {r['variant']:<28} {r['mean_median_power_change_pct']:+.2f} % ({r['speeds']} speeds)")
 
 
 def _report(study_id: int, args: argparse.Namespace, wall: float, jobs: list[Any]) -> None:
@@ -117,6 +164,7 @@ def main() -> int:
     parser.add_argument("--speeds", default=None, help="e.g. 25 (default: the example's)")
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--poll", type=float, default=10.0)
+    parser.add_argument("--calibrate-to", default=None, help="SPEED:TORQUE, e.g. 25:12.673 (per-sample fits)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="telasto-bench-ensemble-") as folder:
         _configure(Path(folder))

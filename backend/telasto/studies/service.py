@@ -210,7 +210,10 @@ def create_study(
     base = _load_base(store, spec.base.assembly, spec.base.revision)
     variants = _prepare(store, base, variants, [s.name for s in brought if s.type == "material"])
     runs_per_speed = 1 + (spec.uncertainty.samples if spec.uncertainty else 0)  # + the ensembles' runs
-    _check_size(len(variants), len(spec.speeds_kmh) * runs_per_speed, spec.max_jobs, spec.confirm, limits.max_jobs)
+    fits = 2 * spec.uncertainty.samples if spec.uncertainty and spec.uncertainty.calibrate_to else 0  # 2 per sample
+    total = len(variants) * len(spec.speeds_kmh) * runs_per_speed + fits
+    _check_size(len(variants), len(spec.speeds_kmh) * runs_per_speed, spec.max_jobs, spec.confirm, limits.max_jobs,
+                n_total=total)  # fmt: skip
     for new_spec in brought:
         store.put(new_spec)
     planned = _materialise(store, base, variants)

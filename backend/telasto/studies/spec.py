@@ -91,11 +91,24 @@ class RunSettings(_Strict):
         return self
 
 
+class CalibrationPoint(_Strict):
+    """A measured point: the mean sprocket torque (N m) of the baseline sled at a track speed (km/h)."""
+
+    speed_kmh: FiniteFloat = Field(gt=0, le=150)
+    torque_nm: FiniteFloat = Field(gt=0, le=10000)
+
+
 class UncertaintySpec(_Strict):
-    """Run every variant on the same N samples of the ranged estimates (common random numbers, issue 17.3)."""
+    """Run every variant on the same N samples of the ranged estimates (common random numbers, issue 17.3).
+
+    With ``calibrate_to`` each baseline sample's static track tension is fitted to the measured point and every
+    variant's sample reuses it: the calibration constrains the sled's unknowns, not the design."""
 
     samples: int = Field(ge=2, le=200, description="Latin hypercube samples per variant x speed")
     seed: int = Field(default=0, ge=0, le=MAX_DB_INT)
+    calibrate_to: CalibrationPoint | None = Field(
+        default=None, description="fit each baseline sample's track tension to this point; variants reuse it"
+    )
 
 
 class StudySpec(_Strict):

@@ -160,30 +160,49 @@ def _jobs(session: Session, runs: Sequence[dict[str, Any]]) -> dict[int, Job]:
 def advance(session: Session, ensemble: Ensemble, user: str, queue: Any = None) -> None:
     """Once every calibration run is final: interpolate each sample's tension and queue its runs. Commits.
 
-    Only a reader who may run jobs moves it on (the jobs are the creator's, ``submitted_by``)."""
-    if ensemble.stage != "calibrating" or not scope_of(session).can(RUN, ensemble.project_id):
+    Only a reader who may run jobs moves it on (the jobs are the creator's, ``submitted_by``). A study's
+    ensembles move on together (``uncertainty.study.advance_study``): the variants reuse the baseline's fits."""
+    if ensemble.study_id is not None:
+        from telasto.db.models_studies import Study
+        from telasto.uncertainty.study import advance_study
+
+        study = session.get(Study, ensemble.study_id)
+        if study is not None:
+            advance_study(session, study, user, queue)
         return
-    user = ensemble.created_by
-    jobs = _jobs(session, ensemble.runs)
-    if any(jobs[run["job_id"]].state not in FINAL_STATES for run in ensemble.runs):
+    fits = calibration_fits(session, ensemble)
+    if fits is None or not claim(session, ensemble, "calibrating", "running"):
         return
-    claimed = session.execute(
-        update(Ensemble).where(Ensemble.id == ensemble.id, Ensemble.stage == "calibrating").values(stage="running")
-    )
-    session.commit()
-    if getattr(claimed, "rowcount", 0) != 1:  # another request moved it on
-        return
-    session.refresh(ensemble)
-    target = ensemble.request["calibrate_to"]
-    calibration_runs = list(ensemble.runs)
-    runs = list(calibration_runs)
+    runs = list(ensemble.runs)
     for index, rig in enumerate(sample_rigs(session, ensemble)):
-        tension = fitted_tension(_calibration_points(calibration_runs, jobs, index), target["torque_nm"])
-        if tension is not None:
-            runs += [_queue_run(session, ensemble, rig, index, s, tension, "run", user, queue)
+        if fits[index] is not None:
+            runs += [_queue_run(session, ensemble, rig, index, s, fits[index], "run", ensemble.created_by, queue)
                      for s in ensemble.request["speeds_kmh"]]  # fmt: skip
     ensemble.runs = runs
     session.commit()
+
+
+def calibration_fits(session: Session, ensemble: Ensemble) -> list[float | None] | None:
+    """Each sample's fitted tension (N; None where its fit failed) once every calibration run is final and the
+    reader may run jobs; None before (or for a reader who may not move it on)."""
+    if ensemble.stage != "calibrating" or not scope_of(session).can(RUN, ensemble.project_id):
+        return None
+    jobs = _jobs(session, ensemble.runs)
+    if any(jobs[run["job_id"]].state not in FINAL_STATES for run in ensemble.runs):
+        return None
+    target = ensemble.request["calibrate_to"]["torque_nm"]
+    return [fitted_tension(_calibration_points(ensemble.runs, jobs, index), target)
+            for index in range(len(ensemble.matrix))]  # fmt: skip
+
+
+def claim(session: Session, ensemble: Ensemble, stage: str, new_stage: str) -> bool:
+    """Move the ensemble from ``stage`` to ``new_stage`` by a conditional update; False if another request did."""
+    claimed = session.execute(
+        update(Ensemble).where(Ensemble.id == ensemble.id, Ensemble.stage == stage).values(stage=new_stage)
+    )
+    session.commit()
+    session.refresh(ensemble)
+    return getattr(claimed, "rowcount", 0) == 1
 
 
 def sample_rigs(session: Session, ensemble: Ensemble) -> list[Type1Rig]:

@@ -5,7 +5,12 @@ same values (common random numbers), except the values the variant sets itself (
 no longer has (e.g. a replaced material). For each variant and speed the change in power at equal track
 speed - energy per distance - is reported with its 90 % interval and the probability that the variant costs
 less; the ranking is by that power change, not by torque (a larger sprocket needs more torque for less power).
-No per-sample calibration here: the tension is sampled within its calibrated span (docs/uncertainty.md).
+
+With ``calibrate_to`` the tension is not sampled: each baseline sample first runs at the measured speed at two
+tensions, its tension is interpolated to the measured torque (``queued.fitted_tension``), and the baseline and
+every variant run that sample with that tension - the calibration constrains the sled's unknowns, not the
+design. A variant that sets the tension itself keeps its own. Until the fits are in, the variants' ensembles
+wait (stage ``waiting``); reading the robust comparison (or an ensemble of the study) moves them on.
 """
 
 from __future__ import annotations
@@ -25,14 +30,24 @@ from telasto.library.service import DatabaseSource
 from telasto.library.to_rig import rig_from_resolved
 from telasto.studies.spec import UncertaintySpec
 from telasto.uncertainty.ensemble import band, paired_change
-from telasto.uncertainty.queued import _dim_dict, _jobs, _queue_run
-from telasto.uncertainty.ranges import apply_values, ensemble_dimensions, ranged_values
+from telasto.uncertainty.predict import TENSION_PATH
+from telasto.uncertainty.queued import (
+    SECOND_TENSION_FACTOR,
+    _dim_dict,
+    _jobs,
+    _queue_run,
+    calibration_fits,
+    claim,
+    sample_rigs,
+)
+from telasto.uncertainty.ranges import ensemble_dimensions, ranged_values
 from telasto.uncertainty.report import usable
 from telasto.uncertainty.sampling import Dimension, latin_hypercube
 from telasto.uncertainty.sensitivity import rank_influences
 
 BASELINE = "baseline"
 TOP_DRIVERS = 5
+FITTED_TENSION = "fitted track_tension_n"
 
 
 def held_by_variant(source: DatabaseSource, base: ResolvedAssembly, variant: ResolvedAssembly,
@@ -50,39 +65,95 @@ def queue_study_ensembles(
     user: str,
     queue: Any = None,
 ) -> list[Ensemble]:
-    """One ensemble per (variant name, assembly, revision), all on one sample matrix; queues and commits."""
+    """One ensemble per (variant name, assembly, revision), all on one sample matrix; queues and commits.
+
+    Without a calibration every run is queued now; with one only the baseline's calibration runs."""
     source = DatabaseSource(session)
     base = resolve_assembly(source, study.base_assembly, study.base_revision)
-    dims = ensemble_dimensions(source, base, rig_from_resolved)
+    calibrated = spec.calibrate_to is not None
+    fitted = frozenset({TENSION_PATH}) if calibrated else frozenset()  # fitted per sample, not sampled
+    dims = ensemble_dimensions(source, base, rig_from_resolved, fitted)
     matrix = latin_hypercube(dims, spec.samples, spec.seed)
-    settings = study.settings
     ensembles = []
     for name, assembly, revision in variants:
         resolved = resolve_assembly(source, assembly, revision)
         held = held_by_variant(source, base, resolved, dims)
-        request = {
-            "assembly": assembly, "revision": revision, "speeds_kmh": list(study.speeds_kmh),
-            "samples": spec.samples, "seed": spec.seed, "calibrate_to": None, "include_unsteady": False,
-            "end_time_s": settings["end_time_s"], "window_s": settings["window_s"],
-            "priority": settings.get("priority", 0), "solver": settings.get("solver"), "held": held,
-        }  # fmt: skip
+        if calibrated and _sets_own_tension(source, base, resolved):
+            held.append(TENSION_PATH)
+        stage = "running" if not calibrated else "calibrating" if name == BASELINE else "waiting"
         ensemble = Ensemble(
-            project_id=study.project_id, assembly=assembly, revision=revision, request=request,
-            dimensions=[_dim_dict(d) for d in dims], matrix=matrix.tolist(), stage="running", runs=[],
-            created_by=user, created_at=utcnow(), study_id=study.id, variant=name,
+            project_id=study.project_id, assembly=assembly, revision=revision,
+            request=_request(study, spec, assembly, revision, held), dimensions=[_dim_dict(d) for d in dims],
+            matrix=matrix.tolist(), stage=stage, runs=[], created_by=user, created_at=utcnow(),
+            study_id=study.id, variant=name,
         )  # fmt: skip
         session.add(ensemble)
         session.commit()
-        runs = []
-        for index in range(spec.samples):
-            values = {d.name: float(matrix[index, j]) for j, d in enumerate(dims) if d.name not in held}
-            rig = rig_from_resolved(apply_values(resolved, values))
-            runs += [_queue_run(session, ensemble, rig, index, speed, rig.tensioner.target_tension_n, "run",
-                                user, queue) for speed in study.speeds_kmh]  # fmt: skip
-        ensemble.runs = runs
+        ensemble.runs = _first_runs(session, ensemble, queue)
         session.commit()
         ensembles.append(ensemble)
     return ensembles
+
+
+def _request(study: Study, spec: UncertaintySpec, assembly: str, revision: int, held: list[str]) -> dict[str, Any]:
+    settings = study.settings
+    return {
+        "assembly": assembly, "revision": revision, "speeds_kmh": list(study.speeds_kmh),
+        "samples": spec.samples, "seed": spec.seed, "include_unsteady": False,
+        "calibrate_to": None if spec.calibrate_to is None else spec.calibrate_to.model_dump(mode="json"),
+        "end_time_s": settings["end_time_s"], "window_s": settings["window_s"],
+        "priority": settings.get("priority", 0), "solver": settings.get("solver"), "held": held,
+    }  # fmt: skip
+
+
+def _first_runs(session: Session, ensemble: Ensemble, queue: Any) -> list[dict[str, Any]]:
+    """Every run (no calibration), the baseline's two calibration runs per sample, or nothing (waiting)."""
+    if ensemble.stage == "waiting":
+        return []
+    user, runs = ensemble.created_by, []
+    target = ensemble.request["calibrate_to"]
+    for index, rig in enumerate(sample_rigs(session, ensemble)):
+        x0 = rig.tensioner.target_tension_n
+        if target is not None:
+            runs += [_queue_run(session, ensemble, rig, index, target["speed_kmh"], x, "calibration", user, queue)
+                     for x in (x0, x0 * SECOND_TENSION_FACTOR)]  # fmt: skip
+        else:
+            runs += [_queue_run(session, ensemble, rig, index, speed, x0, "run", user, queue)
+                     for speed in ensemble.request["speeds_kmh"]]  # fmt: skip
+    return runs
+
+
+def _sets_own_tension(source: DatabaseSource, base: ResolvedAssembly, variant: ResolvedAssembly) -> bool:
+    """True when the variant's static track tension differs from the baseline's (or it has none)."""
+    def tension(resolved: ResolvedAssembly) -> float | None:
+        return next((d.nominal for d in ranged_values(source, resolved) if d.name == TENSION_PATH), None)
+
+    return tension(variant) is None or tension(variant) != tension(base)
+
+
+def advance_study(session: Session, study: Study, user: str, queue: Any = None) -> None:
+    """Once the baseline's calibration runs are final: queue the baseline's and every variant's runs, each
+    sample at the baseline sample's fitted tension (a variant holding its own tension keeps it). Commits;
+    a no-op before, for a reader who may not run jobs, and for the request that loses the claim."""
+    ensembles = {e.variant: e for e in session.query(Ensemble).filter(Ensemble.study_id == study.id)}
+    base = ensembles.get(BASELINE)
+    if base is None:
+        return
+    fits = calibration_fits(session, base)
+    if fits is None or not claim(session, base, "calibrating", "running"):
+        return
+    for ensemble in [base] + [e for name, e in ensembles.items() if name != BASELINE]:
+        if ensemble is not base and not claim(session, ensemble, "waiting", "running"):
+            continue
+        held = set(ensemble.request.get("held") or ())
+        runs = list(ensemble.runs)
+        for index, rig in enumerate(sample_rigs(session, ensemble)):
+            tension = rig.tensioner.target_tension_n if TENSION_PATH in held else fits[index]
+            if tension is not None:
+                runs += [_queue_run(session, ensemble, rig, index, speed, tension, "run", ensemble.created_by, queue)
+                         for speed in ensemble.request["speeds_kmh"]]  # fmt: skip
+        ensemble.runs = runs
+        session.commit()
 
 
 def _per_sample(ensemble: Ensemble, jobs: dict[int, Job], speed: float, key: str) -> np.ndarray:
@@ -138,6 +209,9 @@ def robust_comparison(session: Session, study: Study) -> dict[str, Any]:
     jobs = _jobs(session, [run for e in ensembles.values() for run in e.runs])
     names = [d["name"] for d in base.dimensions]
     matrix = np.asarray(base.matrix, dtype=float).reshape(len(base.matrix), len(names))
+    calibrate_to = base.request.get("calibrate_to")
+    if calibrate_to is not None:  # the fitted tension is one more input of the drivers (it is not sampled)
+        names, matrix = [*names, FITTED_TENSION], np.column_stack([matrix, fitted_tensions(base)])
     changes = []
     for name, ensemble in ensembles.items():
         if name == BASELINE:
@@ -148,11 +222,26 @@ def robust_comparison(session: Session, study: Study) -> dict[str, Any]:
     pending = sum(1 for job in jobs.values() if job.state not in FINAL_STATES)
     return {
         "study_id": study.id, "samples": base.request["samples"], "seed": base.request["seed"],
+        "calibrate_to": calibrate_to, "stages": {str(name): e.stage for name, e in ensembles.items()},
+        "fitted_tension_n": None if calibrate_to is None else _finite_list(fitted_tensions(base)),
         "rank_by": "power at equal track speed (energy per distance), median paired change",
         "complete": pending == 0, "pending_jobs": pending,
         "baseline_band": [_baseline_band(base, jobs, speed) for speed in study.speeds_kmh],
         "changes": changes, "ranking": _ranking(changes),
     }  # fmt: skip
+
+
+def fitted_tensions(base: Ensemble) -> np.ndarray:
+    """Per baseline sample the tension (N) its runs were queued with; NaN before the fit or where it failed."""
+    values = np.full(len(base.matrix), np.nan)
+    for run in base.runs:
+        if run["phase"] == "run":
+            values[run["sample"]] = float(run["tension_n"])
+    return values
+
+
+def _finite_list(values: np.ndarray) -> list[float | None]:
+    return [float(v) if np.isfinite(v) else None for v in values]
 
 
 def _ranking(changes: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:

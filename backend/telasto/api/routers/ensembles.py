@@ -46,7 +46,10 @@ def read_ensemble(ensemble_id: IdPath, session: SessionDep, user: CurrentUser, q
 
 
 @router.get("/api/studies/{study_id:int}/robust", responses=errors(404, 409, 422))
-def robust_comparison(study_id: IdPath, session: SessionDep) -> dict[str, Any]:
-    """A study with ``uncertainty``: per variant and speed the paired power change, P(cheaper), the ranking."""
+def robust_comparison(study_id: IdPath, session: SessionDep, user: CurrentUser, queue: QueueDep) -> dict[str, Any]:
+    """A study with ``uncertainty``: per variant and speed the paired power change, P(cheaper), the ranking.
+
+    With ``calibrate_to``, a read after the baseline's calibration runs queues every sample run here."""
     study = get_study(session, study_id)
+    study_robust.advance_study(session, study, user, queue=queue)
     return jsonable_encoder(study_robust.robust_comparison(session, study))
