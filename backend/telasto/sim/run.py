@@ -15,10 +15,12 @@ from typing import Any, Literal, cast
 
 import numpy as np
 
+from telasto.sim import warm_start
 from telasto.sim.model import BuiltModel, build_model, stable_step_s
 from telasto.sim.recorder import Recorder, summarize
 from telasto.sim.rig import Type1Rig
 from telasto.sim.settings import SimSettings
+from telasto.sim.warm_start import WarmState
 from telasto.uncertainty.steady import window_steadiness
 
 Status = Literal["succeeded", "diverged", "cancelled"]
@@ -44,20 +46,24 @@ class SimResult:
     # full vehicle only (type 1: empty): poses (M, B, 3) of the named bodies at pose_times_s
     body_names: list[str] = field(default_factory=list)
     body_poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 3)))
+    # type 1: the state at the end of the run, for warm starts (sim/warm_start.py); None after a divergence
+    end_state: WarmState | None = None
 
 
 ProgressCallback = Callable[[ProgressEvent], "bool | None"]
 
 
-def simulation_settings(built: BuiltModel) -> Any:
-    """Exudyn solver settings: explicit, fixed step, no files, sensors stored internally."""
+def simulation_settings(built: BuiltModel, start_time_s: float = 0.0) -> Any:
+    """Exudyn solver settings: explicit, fixed step, no files, sensors stored internally; a warm start
+    (``sim/warm_start.py``) runs from ``start_time_s`` with the same step."""
     import exudyn as exu
 
     s = built.settings
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
+    ti.startTime = start_time_s
     ti.endTime = s.end_time_s
-    ti.numberOfSteps = max(1, round(s.end_time_s / stable_step_s(built.rig, s)))
+    ti.numberOfSteps = max(1, round((s.end_time_s - start_time_s) / stable_step_s(built.rig, s)))
     ti.verboseMode = 0
     ti.explicit.computeEndOfStepAccelerations = False
     ti.explicit.computeMassMatrixInversePerBody = per_body_mass_inverse(built.mbs)
@@ -107,15 +113,64 @@ def solve(mbs: Any, simulation: Any, integrator: str) -> str | None:
         exu.config.printToConsole = True
 
 
-def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback | None = None) -> SimResult:
-    """Build and run the model; a diverging model is a result (``diverged``); only bad input raises."""
+def simulate(
+    rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback | None = None, warm: WarmState | None = None
+) -> SimResult:
+    """Build and run the model; a diverging model is a result (``diverged``); only bad input raises.
+
+    With ``warm`` (or ``settings.warm_start``: the state of that source run, computed once and kept) the run
+    continues from that stored state; ``settings`` give the absolute end time and window. A state of another
+    topology or speed is refused (``WarmStartError``): with ``settings.warm_start`` the run then goes from rest
+    over the same end time and window (``warm_start_refused`` in the summary says why)."""
+    if warm is None and settings.warm_start is not None:
+        cpu_started = time.process_time()
+        warm = warm_source_state(settings)
+        source_cpu_s = time.process_time() - cpu_started  # 0 when the state was kept: the jobs' CPU, honestly
+        try:
+            result = (_simulate(rig, settings, on_progress, warm) if warm is not None
+                      else _from_rest(rig, settings, on_progress, "the source run did not succeed"))  # fmt: skip
+        except warm_start.WarmStartError as exc:
+            result = _from_rest(rig, settings, on_progress, str(exc))
+        result.summary["warm_source_cpu_s"] = source_cpu_s
+        return result
+    return _simulate(rig, settings, on_progress, warm)
+
+
+def _from_rest(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback | None, why: str) -> SimResult:
+    result = _simulate(rig, settings.model_copy(update={"warm_start": None}), on_progress, None)
+    result.summary["warm_start_refused"] = why
+    return result
+
+
+def warm_source_state(settings: SimSettings) -> WarmState | None:
+    """The end state of ``settings.warm_start``'s source run (from rest, same speed and solver settings): kept
+    in ``warm_start.store_dir()``, else run now and kept; None when that run does not succeed."""
+    spec = settings.warm_start
+    assert spec is not None
+    key = warm_start.state_key(settings)
+    state = warm_start.load_stored(key)
+    if state is None:
+        end = spec.from_end_time_s
+        source = settings.model_copy(update={"warm_start": None, "end_time_s": end, "window_s": (end / 2, end)})
+        state = _simulate(Type1Rig.model_validate(spec.from_rig), source, None, None).end_state
+        if state is not None:
+            warm_start.store(key, state)
+    return state
+
+
+def _simulate(
+    rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback | None, warm: WarmState | None
+) -> SimResult:
     started = time.perf_counter()
     cpu_started = time.process_time()
     built = build_model(rig, settings)
     build_cpu_s = time.process_time() - cpu_started
     recorder = Recorder(built, on_progress, started)
+    if warm is not None:
+        warm_start.check(built, warm, settings)
+        warm_start.load(built, warm, recorder)
     built.mbs.SetPreStepUserFunction(recorder.pre_step)
-    error = solve(built.mbs, simulation_settings(built), settings.integrator)
+    error = solve(built.mbs, simulation_settings(built, 0.0 if warm is None else warm.time_s), settings.integrator)
     if recorder.callback_error is not None:
         raise recorder.callback_error  # the caller's progress callback failed: that is not a divergence
     wall = time.perf_counter() - started
@@ -133,6 +188,11 @@ def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback
     # issue 17.6: is the averaging window steady (drift, spread, speed)? docs/uncertainty.md
     summary["steady"] = window_steadiness(series, settings.window_s, settings.speed_kmh).as_dict()
     poses = np.array(recorder.pose_frames) if recorder.pose_frames else np.zeros((0, rig.track.n_segments, 3))
+    if warm is not None:
+        summary["warm_start_s"] = warm.time_s
+    end_state = None
+    if status == "succeeded" and settings.speed_schedule is None:
+        end_state = warm_start.capture(built, recorder.controller, recorder.last_time_s, float(settings.speed_kmh or 0))
     return SimResult(
         status=cast(Status, status),
         summary=summary,
@@ -140,7 +200,24 @@ def simulate(rig: Type1Rig, settings: SimSettings, on_progress: ProgressCallback
         pose_times_s=np.array(recorder.pose_times),
         poses=poses,
         holder_names=[n for n in built.holder_nodes],
+        end_state=end_state,
     )
+
+
+def simulate_warm(
+    rig: Type1Rig, settings: SimSettings, warm: WarmState | None, settle_s: float, average_s: float,
+    on_progress: ProgressCallback | None = None,
+) -> SimResult:  # fmt: skip
+    """From ``warm`` (``settle_s`` settling, ``average_s`` averaging after its time) when it fits the rig and
+    the speed, else from rest with ``settings`` (the summary's ``warm_start_refused`` says why)."""
+    if warm is not None:
+        try:
+            return _simulate(rig, warm_start.warm_settings(settings, warm, settle_s, average_s), on_progress, warm)
+        except warm_start.WarmStartError as exc:
+            result = _simulate(rig, settings, on_progress, None)
+            result.summary["warm_start_refused"] = str(exc)
+            return result
+    return simulate(rig, settings, on_progress)
 
 
 def finite_or_none(value: float | None) -> float | None:

@@ -2,11 +2,21 @@
 
 from __future__ import annotations
 
-from typing import Literal
+from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 MAX_SPEED_KMH = 150.0
+
+
+class WarmStartSpec(BaseModel):
+    """Start from the end state of ``from_rig`` run from rest for ``from_end_time_s`` at the same speed and solver
+    settings (computed once and kept, sim/warm_start.py); the run's clock continues from that time."""
+
+    model_config = ConfigDict(frozen=True, extra="forbid", allow_inf_nan=False)
+
+    from_rig: dict[str, Any] = Field(description="the Type1Rig (JSON) whose steady state starts the run")
+    from_end_time_s: float = Field(gt=0, le=60)
 
 
 class SimSettings(BaseModel):
@@ -46,6 +56,10 @@ class SimSettings(BaseModel):
         "linearised joint-frame connector, or the Table 1 polynomial (reference, about twice the cost)",
     )
 
+    warm_start: WarmStartSpec | None = Field(
+        default=None, description="continue from a stored steady state (ensembles: the variant's nominal run)"
+    )
+
     @model_validator(mode="after")
     def _check(self) -> SimSettings:
         if (self.speed_kmh is None) == (self.speed_schedule is None):
@@ -53,6 +67,8 @@ class SimSettings(BaseModel):
         if self.speed_schedule is not None:
             _check_schedule(self.speed_schedule)
         start, end = self.window_s
+        if self.warm_start is not None and not self.warm_start.from_end_time_s < start:
+            raise ValueError("window_s must start after warm_start.from_end_time_s (the run continues from there)")
         if not 0 <= start < end <= self.end_time_s + 1e-12:
             raise ValueError(
                 f"window_s {self.window_s} must satisfy 0 <= start < end <= end_time_s ({self.end_time_s})"

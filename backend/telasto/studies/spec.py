@@ -98,6 +98,14 @@ class CalibrationPoint(_Strict):
     torque_nm: FiniteFloat = Field(gt=0, le=10000)
 
 
+class WarmStartRun(_Strict):
+    """Sample runs continue from the steady state of their variant's nominal run at the same speed (issue 17.7):
+    ``settle_s`` of settling, then ``average_s`` of averaging, instead of the ramp from rest."""
+
+    settle_s: FiniteFloat = Field(default=1.0, gt=0, le=30)
+    average_s: FiniteFloat = Field(default=1.5, gt=0, le=30)
+
+
 class UncertaintySpec(_Strict):
     """Run every variant on the same N samples of the ranged estimates (common random numbers, issue 17.3).
 
@@ -108,6 +116,9 @@ class UncertaintySpec(_Strict):
     seed: int = Field(default=0, ge=0, le=MAX_DB_INT)
     calibrate_to: CalibrationPoint | None = Field(
         default=None, description="fit each baseline sample's track tension to this point; variants reuse it"
+    )
+    warm_start: WarmStartRun | None = Field(
+        default=None, description="start sample runs from the variant's nominal steady state (docs/uncertainty.md)"
     )
 
 

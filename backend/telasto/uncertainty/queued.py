@@ -137,9 +137,16 @@ def _queue_run(
     run_rig = with_track_tension(rig, tension_n).model_copy(update={"assembly_hash": digest})
     resolved = ResolvedRun(rig=run_rig.model_dump(mode="json"), revision=ensemble.revision, assembly_hash=digest)
     body = ensemble.request
+    end_time_s, window_s, solver = body["end_time_s"], tuple(body["window_s"]), body.get("solver")
+    warm = body.get("warm_start")
+    if warm is not None:  # continue from the variant's nominal steady state at this speed (sim/warm_start.py)
+        start = end_time_s + warm["settle_s"]
+        end_time_s, window_s = start + warm["average_s"], (start, start + warm["average_s"])
+        source = {"from_rig": warm["from_rig"], "from_end_time_s": body["end_time_s"]}
+        solver = {**(solver or {}), "warm_start": source}
     job_request = JobCreate(
-        assembly=ensemble.assembly, revision=ensemble.revision, speed_kmh=speed, end_time_s=body["end_time_s"],
-        window_s=tuple(body["window_s"]), priority=body.get("priority", 0), solver=body.get("solver"),
+        assembly=ensemble.assembly, revision=ensemble.revision, speed_kmh=speed, end_time_s=end_time_s,
+        window_s=window_s, priority=body.get("priority", 0), solver=solver,
     )  # fmt: skip
     job = interface.submit(session, job_request, user, queue=queue, resolver=lambda *_: resolved)
     return {"sample": sample, "speed_kmh": speed, "phase": phase, "tension_n": tension_n, "job_id": job.id}
@@ -175,8 +182,9 @@ def advance(session: Session, ensemble: Ensemble, user: str, queue: Any = None) 
         return
     runs = list(ensemble.runs)
     for index, rig in enumerate(sample_rigs(session, ensemble)):
-        if fits[index] is not None:
-            runs += [_queue_run(session, ensemble, rig, index, s, fits[index], "run", ensemble.created_by, queue)
+        tension = fits[index]
+        if tension is not None:
+            runs += [_queue_run(session, ensemble, rig, index, s, tension, "run", ensemble.created_by, queue)
                      for s in ensemble.request["speeds_kmh"]]  # fmt: skip
     ensemble.runs = runs
     session.commit()

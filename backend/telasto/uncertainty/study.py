@@ -83,9 +83,9 @@ def queue_study_ensembles(
         stage = "running" if not calibrated else "calibrating" if name == BASELINE else "waiting"
         ensemble = Ensemble(
             project_id=study.project_id, assembly=assembly, revision=revision,
-            request=_request(study, spec, assembly, revision, held), dimensions=[_dim_dict(d) for d in dims],
-            matrix=matrix.tolist(), stage=stage, runs=[], created_by=user, created_at=utcnow(),
-            study_id=study.id, variant=name,
+            request=_request(study, spec, (assembly, revision), resolved, held),
+            dimensions=[_dim_dict(d) for d in dims], matrix=matrix.tolist(), stage=stage, runs=[],
+            created_by=user, created_at=utcnow(), study_id=study.id, variant=name,
         )  # fmt: skip
         session.add(ensemble)
         session.commit()
@@ -95,10 +95,16 @@ def queue_study_ensembles(
     return ensembles
 
 
-def _request(study: Study, spec: UncertaintySpec, assembly: str, revision: int, held: list[str]) -> dict[str, Any]:
+def _request(study: Study, spec: UncertaintySpec, name: tuple[str, int], resolved: ResolvedAssembly,
+             held: list[str]) -> dict[str, Any]:  # fmt: skip
     settings = study.settings
+    warm = None
+    if spec.warm_start is not None:  # the variant's own nominal rig gives the steady state (same topology)
+        warm = {**spec.warm_start.model_dump(mode="json"),
+                "from_rig": rig_from_resolved(resolved).model_dump(mode="json")}  # fmt: skip
     return {
-        "assembly": assembly, "revision": revision, "speeds_kmh": list(study.speeds_kmh),
+        "assembly": name[0], "revision": name[1], "speeds_kmh": list(study.speeds_kmh),
+        "warm_start": warm,
         "samples": spec.samples, "seed": spec.seed, "include_unsteady": False,
         "calibrate_to": None if spec.calibrate_to is None else spec.calibrate_to.model_dump(mode="json"),
         "end_time_s": settings["end_time_s"], "window_s": settings["window_s"],
