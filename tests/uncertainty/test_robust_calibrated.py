@@ -138,3 +138,29 @@ def test_a_bad_calibration_point_is_refused_naming_the_field(
     answer = client.post("/api/studies", json=body)
     assert answer.status_code == 422 and field in describe(answer.json()["detail"]), answer.text
     assert client.get("/api/jobs").json()["total"] == 0  # nothing was queued
+
+
+def test_warm_started_sample_runs_continue_from_their_own_variants_nominal_rig(api: tuple[TestClient, Engine]) -> None:
+    client, engine = api
+    body = {**STUDY, "name": "robust-warm", "variants": [STUDY["variants"][2]],  # type: ignore[index]
+            "uncertainty": {"samples": 2, "seed": 1, "warm_start": {"settle_s": 0.5, "average_s": 0.25}}}  # fmt: skip
+    created = client.post("/api/studies", json=body)
+    assert created.status_code == 201, created.text
+    study_id = created.json()["id"]
+    with session_factory(engine)() as session:
+        ensembles = session.execute(select(Ensemble).where(Ensemble.study_id == study_id)).scalars().all()
+        teeth = {}
+        for ensemble in ensembles:
+            jobs = [session.get(Job, run["job_id"]) for run in ensemble.runs]
+            assert len(jobs) == 2 * 2
+            for job in jobs:
+                assert job.settings["end_time_s"] == pytest.approx(1.75)
+                assert job.settings["window_s"] == pytest.approx([1.5, 1.75])
+                assert job.settings["warm_start"]["from_end_time_s"] == 1.0  # the study's own run length
+            teeth[ensemble.variant] = {job.settings["warm_start"]["from_rig"]["sprocket"]["teeth"] for job in jobs}
+        nominal = session.execute(select(Job).where(Job.id.not_in(
+            [run["job_id"] for e in ensembles for run in e.runs]))).scalars().all()  # fmt: skip
+        assert nominal and all("warm_start" not in job.settings for job in nominal)  # from rest, as before
+    assert teeth == {"baseline": {8}, "big-sprocket": {9}}  # each variant starts from its own steady state
+    _run_queued(engine)
+    assert client.get(f"/api/studies/{study_id}/robust").json()["complete"]
