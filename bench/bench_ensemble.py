@@ -1,7 +1,7 @@
 """Benchmark: the shipped example study with ``uncertainty`` (issue 17.7) on N worker processes, in a scratch folder.
 
     .venv/bin/python bench/bench_ensemble.py [--samples 16] [--variants K] [--speeds 10,25,50] [--workers 2]
-        [--calibrate-to 25:12.673]
+        [--calibrate-to 25:12.673] [--warm 1.0:1.5]
 
 Creates the example study (examples/studies/thesis-sled.yaml) with ``uncertainty: {samples, seed}`` in a fresh
 embedded database, optionally cut to its first K variants (the baseline always included) and fewer speeds,
@@ -50,7 +50,13 @@ def _spec(args: argparse.Namespace) -> Any:
     if args.calibrate_to:
         speed, torque = (float(v) for v in args.calibrate_to.split(":"))
         target = {"speed_kmh": speed, "torque_nm": torque}
-    uncertainty = UncertaintySpec.model_validate({"samples": args.samples, "seed": args.seed, "calibrate_to": target})
+    warm = None
+    if args.warm:  # sample runs from the variant's nominal steady state: settle, then average (s)
+        settle, average = (float(v) for v in args.warm.split(":"))
+        warm = {"settle_s": settle, "average_s": average}
+    uncertainty = UncertaintySpec.model_validate(
+        {"samples": args.samples, "seed": args.seed, "calibrate_to": target, "warm_start": warm}
+    )
     update: dict[str, Any] = {"uncertainty": uncertainty, "confirm": True}
     if args.speeds:
         update["speeds_kmh"] = [float(v) for v in args.speeds.split(",")]
@@ -129,28 +135,52 @@ def _robust(study_id: int) -> None:
         print(f"  {place}. {r['variant']:<28} {r['mean_median_power_change_pct']:+.2f} % ({r['speeds']} speeds)")
 
 
+def _split_cpu(study_id: int, ran: list[Any]) -> tuple[list[float], list[float], list[float]]:
+    """CPU s of the nominal jobs, of the sample jobs (own run) and of the warm sources the sample jobs ran."""
+    from telasto.cli.study_cmds import _session
+    from telasto.db.models_uncertainty import Ensemble
+
+    with _session(prepare=False) as session:
+        ensembles = session.query(Ensemble).filter(Ensemble.study_id == study_id)
+        sample_ids = {run["job_id"] for ensemble in ensembles for run in ensemble.runs}
+    nominal, samples, sources = [], [], []
+    for job in ran:
+        summary = job.summary or {}
+        (samples if job.id in sample_ids else nominal).append(float(summary.get("cpu_time_s") or 0.0))
+        if float(summary.get("warm_source_cpu_s") or 0.0) > 0.5:  # a source run, not a kept state's load
+            sources.append(float(summary["warm_source_cpu_s"]))
+    return nominal, samples, sources
+
+
 def _report(study_id: int, args: argparse.Namespace, wall: float, jobs: list[Any]) -> None:
     counts: dict[str, int] = {}
     for job in jobs:
         counts[job.state] = counts.get(job.state, 0) + 1
     ran = [j for j in jobs if j.started_at is not None and j.finished_at is not None and not j.reused_from]
     walls = [float((j.finished_at - j.started_at).total_seconds()) for j in ran]
-    cpus = [float((j.summary or {}).get("cpu_time_s") or 0.0) for j in ran]
+    nominal, samples, sources = _split_cpu(study_id, ran)
     mean_wall = statistics.fmean(walls) if walls else float("nan")
+    c_nom, c_smp = (statistics.fmean(v) if v else float("nan") for v in (nominal, samples))
+    c_src = statistics.fmean(sources) if sources else 0.0
+    n_nom, n_smp = 8 * 3, 8 * 3 * 16  # the full example: nominal runs, sample runs (+ one source per variant x speed)
+    full_cpu = n_nom * c_nom + n_smp * c_smp + (n_nom * c_src if args.warm else 0.0)
+    total_cpu = sum(nominal) + sum(samples) + sum(sources)
     rows = [
         ("machine", f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()}"),
         ("study", f"{study_id}: samples {args.samples}, variants {args.variants or 'all'}, "
-                  f"speeds {args.speeds or 'example'}"),
+                  f"speeds {args.speeds or 'example'}, warm {args.warm or 'no (from rest)'}"),
         ("workers (processes)", str(args.workers)),
         ("jobs per state", ", ".join(f"{k}={v}" for k, v in sorted(counts.items()))),
         ("wall time", f"{wall:.0f} s ({wall / 60:.1f} min)"),
-        ("job wall mean / CPU mean", f"{mean_wall:.1f} s / {statistics.fmean(cpus):.1f} s" if cpus else "-"),
+        ("job wall mean", f"{mean_wall:.1f} s"),
+        ("CPU: nominal / sample / warm source", f"{c_nom:.2f} s x {len(nominal)} / {c_smp:.2f} s x {len(samples)} / "
+                                                f"{c_src:.2f} s x {len(sources)}; total {total_cpu:.0f} s"),
         ("projection: full example, 16 samples",
          f"{FULL_RUNS} runs x {mean_wall:.1f} s / {args.workers} workers = "
-         f"{FULL_RUNS * mean_wall / args.workers / 60:.1f} min"),
+         f"{FULL_RUNS * mean_wall / args.workers / 60:.1f} min (at this run's job wall time)"),
         ("projection on idle cores (CPU bound)",
-         f"{FULL_RUNS} runs x {statistics.fmean(cpus) if cpus else float('nan'):.1f} CPU s / {args.workers} = "
-         f"{FULL_RUNS * (statistics.fmean(cpus) if cpus else float('nan')) / args.workers / 60:.1f} min"),
+         f"({n_nom} x {c_nom:.2f} + {n_smp} x {c_smp:.2f}" + (f" + {n_nom} x {c_src:.2f}" if args.warm else "")
+         + f") CPU s / {args.workers} = {full_cpu / args.workers / 60:.1f} min"),
     ]  # fmt: skip
     width = max(len(k) for k, _ in rows)
     print("\n".join(f"{k:<{width}}  {v}" for k, v in rows))
@@ -165,6 +195,7 @@ def main() -> int:
     parser.add_argument("--workers", type=int, default=2)
     parser.add_argument("--poll", type=float, default=10.0)
     parser.add_argument("--calibrate-to", default=None, help="SPEED:TORQUE, e.g. 25:12.673 (per-sample fits)")
+    parser.add_argument("--warm", default=None, help="SETTLE:AVERAGE s, e.g. 1.0:1.5 (warm-started samples)")
     args = parser.parse_args()
     with tempfile.TemporaryDirectory(prefix="telasto-bench-ensemble-") as folder:
         _configure(Path(folder))
