@@ -103,7 +103,12 @@ def test_variants_reuse_the_baseline_samples_fitted_tension(api: tuple[TestClien
     assert first["stages"] == {"baseline": "calibrating", "ptfe": "waiting", "low-tension": "waiting",
                                "big-sprocket": "waiting"}  # fmt: skip
     assert _run_queued(engine) == 4 * 2 + 4 * 2  # the nominal runs and two calibration runs per sample
-    client.get(f"/api/studies/{study_id}/robust")  # the fits are in: this read queues every sample run
+    with session_factory(engine)() as session:
+        base_id = session.execute(
+            select(Ensemble.id).where(Ensemble.study_id == study_id, Ensemble.variant == "baseline")
+        ).scalar_one()
+    # the fits are in: a read of the baseline's ensemble moves the whole study on (not the baseline alone)
+    assert client.get(f"/api/ensembles/{base_id}").status_code == 200
     assert _run_queued(engine) == 4 * 4 * 2
     robust = client.get(f"/api/studies/{study_id}/robust").json()
     assert robust["complete"] and set(robust["stages"].values()) == {"running"}
