@@ -137,9 +137,16 @@ def _queue_run(
     run_rig = with_track_tension(rig, tension_n).model_copy(update={"assembly_hash": digest})
     resolved = ResolvedRun(rig=run_rig.model_dump(mode="json"), revision=ensemble.revision, assembly_hash=digest)
     body = ensemble.request
+    end_time_s, window_s, solver = body["end_time_s"], tuple(body["window_s"]), body.get("solver")
+    warm = body.get("warm_start")
+    if warm is not None:  # continue from the variant's nominal steady state at this speed (sim/warm_start.py)
+        start = end_time_s + warm["settle_s"]
+        end_time_s, window_s = start + warm["average_s"], (start, start + warm["average_s"])
+        source = {"from_rig": warm["from_rig"], "from_end_time_s": body["end_time_s"]}
+        solver = {**(solver or {}), "warm_start": source}
     job_request = JobCreate(
-        assembly=ensemble.assembly, revision=ensemble.revision, speed_kmh=speed, end_time_s=body["end_time_s"],
-        window_s=tuple(body["window_s"]), priority=body.get("priority", 0), solver=body.get("solver"),
+        assembly=ensemble.assembly, revision=ensemble.revision, speed_kmh=speed, end_time_s=end_time_s,
+        window_s=window_s, priority=body.get("priority", 0), solver=solver,
     )  # fmt: skip
     job = interface.submit(session, job_request, user, queue=queue, resolver=lambda *_: resolved)
     return {"sample": sample, "speed_kmh": speed, "phase": phase, "tension_n": tension_n, "job_id": job.id}
@@ -160,30 +167,50 @@ def _jobs(session: Session, runs: Sequence[dict[str, Any]]) -> dict[int, Job]:
 def advance(session: Session, ensemble: Ensemble, user: str, queue: Any = None) -> None:
     """Once every calibration run is final: interpolate each sample's tension and queue its runs. Commits.
 
-    Only a reader who may run jobs moves it on (the jobs are the creator's, ``submitted_by``)."""
-    if ensemble.stage != "calibrating" or not scope_of(session).can(RUN, ensemble.project_id):
+    Only a reader who may run jobs moves it on (the jobs are the creator's, ``submitted_by``). A study's
+    ensembles move on together (``uncertainty.study.advance_study``): the variants reuse the baseline's fits."""
+    if ensemble.study_id is not None:
+        from telasto.db.models_studies import Study
+        from telasto.uncertainty.study import advance_study
+
+        study = session.get(Study, ensemble.study_id)
+        if study is not None:
+            advance_study(session, study, user, queue)
         return
-    user = ensemble.created_by
-    jobs = _jobs(session, ensemble.runs)
-    if any(jobs[run["job_id"]].state not in FINAL_STATES for run in ensemble.runs):
+    fits = calibration_fits(session, ensemble)
+    if fits is None or not claim(session, ensemble, "calibrating", "running"):
         return
-    claimed = session.execute(
-        update(Ensemble).where(Ensemble.id == ensemble.id, Ensemble.stage == "calibrating").values(stage="running")
-    )
-    session.commit()
-    if getattr(claimed, "rowcount", 0) != 1:  # another request moved it on
-        return
-    session.refresh(ensemble)
-    target = ensemble.request["calibrate_to"]
-    calibration_runs = list(ensemble.runs)
-    runs = list(calibration_runs)
+    runs = list(ensemble.runs)
     for index, rig in enumerate(sample_rigs(session, ensemble)):
-        tension = fitted_tension(_calibration_points(calibration_runs, jobs, index), target["torque_nm"])
+        tension = fits[index]
         if tension is not None:
-            runs += [_queue_run(session, ensemble, rig, index, s, tension, "run", user, queue)
+            runs += [_queue_run(session, ensemble, rig, index, s, tension, "run", ensemble.created_by, queue)
                      for s in ensemble.request["speeds_kmh"]]  # fmt: skip
     ensemble.runs = runs
     session.commit()
+
+
+def calibration_fits(session: Session, ensemble: Ensemble) -> list[float | None] | None:
+    """Each sample's fitted tension (N; None where its fit failed) once every calibration run is final and the
+    reader may run jobs; None before (or for a reader who may not move it on)."""
+    if ensemble.stage != "calibrating" or not scope_of(session).can(RUN, ensemble.project_id):
+        return None
+    jobs = _jobs(session, ensemble.runs)
+    if any(jobs[run["job_id"]].state not in FINAL_STATES for run in ensemble.runs):
+        return None
+    target = ensemble.request["calibrate_to"]["torque_nm"]
+    return [fitted_tension(_calibration_points(ensemble.runs, jobs, index), target)
+            for index in range(len(ensemble.matrix))]  # fmt: skip
+
+
+def claim(session: Session, ensemble: Ensemble, stage: str, new_stage: str) -> bool:
+    """Move the ensemble from ``stage`` to ``new_stage`` by a conditional update; False if another request did."""
+    claimed = session.execute(
+        update(Ensemble).where(Ensemble.id == ensemble.id, Ensemble.stage == stage).values(stage=new_stage)
+    )
+    session.commit()
+    session.refresh(ensemble)
+    return getattr(claimed, "rowcount", 0) == 1
 
 
 def sample_rigs(session: Session, ensemble: Ensemble) -> list[Type1Rig]:
