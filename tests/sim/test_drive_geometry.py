@@ -10,6 +10,7 @@ from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim import contacts as ct
 from telasto.sim import sprocket as sp
 from telasto.sim import tooth_kernel as tok
+from telasto.sim.kernel_base import new_log
 from telasto.sim.rig import ToothProfile
 from telasto.sim.wrapper import wrap_track
 
@@ -82,7 +83,7 @@ def _tooth_force(depth: float, vn: float = 0.0, vt: float = 0.0) -> tuple[np.nda
     square = np.array([[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]])
     law = np.array([1e7, 1.5, 100.0, 5e-4, 0.6])
     edge = np.array([offset, r, 0.0, 10.0])
-    tok.tooth_forces(s, out, power, 0, np.array([0]), edge, 1, square, law, 0.1)
+    tok.tooth_forces(s, out, power, 0, np.array([0]), edge, 1, square, law, 0.1, new_log(0))
     return out.reshape(2, 3), power
 
 

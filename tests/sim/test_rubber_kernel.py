@@ -9,6 +9,7 @@ import pytest
 from telasto.sim import chain_kernel as ck
 from telasto.sim.chain import joint_frame_chain
 from telasto.sim.connection import ConnectionLaw
+from telasto.sim.kernel_base import new_log
 from telasto.sim.rubber import BranchState, constant_loss_branches, loss_per_cycle_j
 from telasto.sim.track_kernel import node_states
 
@@ -32,7 +33,7 @@ class Chain:
         s = node_states((poses - self.ref).ravel(), qt, self.ref, np.arange(0, 3 * n, 3, dtype=np.int64))
         out = np.zeros(3 * n)
         ck.chain_forces(s, out, np.arange(n, dtype=np.int64), self.offsets, HALF, self.params, self.branches,
-                        self.memory, self.clock, t, self.power)  # fmt: skip
+                        self.memory, self.clock, t, self.power, new_log(0))  # fmt: skip
         return out.reshape(n, 3)
 
 

@@ -10,6 +10,7 @@ from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim import track_kernel as tk
 from telasto.sim.chain import isotropic_joint_stiffness_n_per_m
 from telasto.sim.connection import scaled_law
+from telasto.sim.kernel_base import new_log
 from telasto.sim.model import loop_frequency_hz
 from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
@@ -45,7 +46,7 @@ def _kernel(
     tk.track_forces(
         displacement.ravel(), velocities.ravel(), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out, seg,
         offsets, chain, np.array([HALF, RADIUS]), circles, lines, 1, V_REG, weight_n, seg_loads, power, bearings,
-        np.zeros((10, 0)), np.zeros((2, len(seg), 3)), np.zeros(3), 0.0,
+        np.zeros((10, 0)), np.zeros((2, len(seg), 3)), np.zeros(3), 0.0, *tk.no_teeth(), *new_log(0),
     )  # fmt: skip
     return out.reshape(n, 3)
 

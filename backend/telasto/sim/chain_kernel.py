@@ -30,6 +30,8 @@ import math
 import numpy as np
 from numba import njit
 
+from telasto.sim.kernel_base import S_ON, log_force
+
 P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING = range(3)  # the loss budget's slots (track_element.FIXED_SLOTS)
 
 
@@ -123,9 +125,11 @@ def chain_forces(
     clock: np.ndarray,
     t: float,
     power: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
-    """Joint forces of the closed chain ``seg`` (node states ``s`` from ``track_kernel.node_states``) into
-    ``out`` (3 per node); dissipated power (W) added to ``power`` slots 0 (along), 1 (across), 2 (bending)."""
+    """Joint forces of the closed chain ``seg`` (node states ``s`` from ``kernel_base.node_states``) into
+    ``out`` (3 per node); dissipated power (W) added to ``power`` slots 0 (along), 1 (across), 2 (bending), and
+    the non-elastic part of each joint's force (its dampers and branches) into the force log ``log``."""
     k_l, c_l, k_s, c_s, k_b, c_b = params[0], params[1], params[2], params[3], params[4], params[5]
     nb = branches.shape[1]
     first = _advance_clock(clock, memory, t) if nb > 0 else False
@@ -147,18 +151,39 @@ def chain_forces(
         w_m = 0.5 * (wa + wb)
         du, dv = ddx * ex + ddy * ey + w_m * v, -ddx * ey + ddy * ex - w_m * u  # rates in the turning frame
         phi, dphi = s[b, 2] - s[a, 2] + bend_offsets[m], wb - wa
-        f_l, f_s, moment = k_l * u + c_l * du, k_s * v + c_s * dv, k_b * phi + c_b * dphi
         power[P_JOINT_ALONG] += c_l * du * du
         power[P_JOINT_ACROSS] += c_s * dv * dv
         power[P_BENDING] += c_b * dphi * dphi
+        b_l = b_s = b_b = 0.0  # the branches' stresses (x + 0.0 is x: the sums below round as before)
         if nb > 0:
-            f_l += _branch_force(memory, m, 0, u, first, branches, step, power)
-            f_s += _branch_force(memory, m, 1, v, first, branches, step, power)
-            moment += _branch_force(memory, m, 2, phi, first, branches, step, power)
+            b_l = _branch_force(memory, m, 0, u, first, branches, step, power)
+            b_s = _branch_force(memory, m, 1, v, first, branches, step, power)
+            b_b = _branch_force(memory, m, 2, phi, first, branches, step, power)
+        f_l, f_s, moment = k_l * u + c_l * du + b_l, k_s * v + c_s * dv + b_s, k_b * phi + c_b * dphi + b_b
+        if log[2][S_ON] != 0:
+            _log_joint(log, s, a, b, rx, ry, fx, fy, ex, ey, u, v, c_l * du + b_l, c_s * dv + b_s, c_b * dphi + b_b)
         gx, gy = f_l * ex - f_s * ey, f_l * ey + f_s * ex
         frame = -0.5 * (f_l * v - f_s * u)
         _apply(out, s, a, rx, ry, gx, gy, frame + moment)
         _apply(out, s, b, fx, fy, -gx, -gy, frame - moment)
+
+
+@njit(cache=True)
+def _log_joint(
+    log: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray, a: int, b: int, rx: float, ry: float,
+    fx: float, fy: float, ex: float, ey: float, u: float, v: float, d_l: float, d_s: float, d_b: float,
+) -> None:  # fmt: skip
+    """Log joint a-b's non-elastic forces d_l (along), d_s (across), d_b (bending moment) as ``chain_forces``
+    applies them: at the rear joint (rx, ry) of a and the front joint (fx, fy) of b, with the frame moments."""
+    rec_i, rec_f, rs = log
+    gx, gy, frame = d_l * ex, d_l * ey, -0.5 * d_l * v
+    log_force(rec_i, rec_f, rs, P_JOINT_ALONG, s, a, rx, ry, gx, gy, frame)
+    log_force(rec_i, rec_f, rs, P_JOINT_ALONG, s, b, fx, fy, -gx, -gy, frame)
+    gx, gy, frame = -d_s * ey, d_s * ex, 0.5 * d_s * u
+    log_force(rec_i, rec_f, rs, P_JOINT_ACROSS, s, a, rx, ry, gx, gy, frame)
+    log_force(rec_i, rec_f, rs, P_JOINT_ACROSS, s, b, fx, fy, -gx, -gy, frame)
+    log_force(rec_i, rec_f, rs, P_BENDING, s, a, rx, ry, 0.0, 0.0, d_b)
+    log_force(rec_i, rec_f, rs, P_BENDING, s, b, fx, fy, 0.0, 0.0, -d_b)
 
 
 def new_memory(n_joints: int, n_branches: int) -> tuple[np.ndarray, np.ndarray]:

@@ -16,10 +16,14 @@ import math
 import numpy as np
 from numba import njit
 
-from telasto.sim.track_kernel import _apply, _point_velocity, node_states
+from telasto.sim.kernel_base import apply_force as _apply
+from telasto.sim.kernel_base import log_force
+from telasto.sim.kernel_base import point_velocity as _point_velocity
 
 # tooth law parameters, one float array
 T_K, T_EXP, T_CMAX, T_DEPTH, T_MU = range(5)
+# the track kernel's ``tooth`` array: [sprocket node, loss slot, edge (4: ``tooth_forces``), law (5: T_*)]
+TOOTH_NODE, TOOTH_SLOT, TOOTH_EDGE, TOOTH_LAW = 0, 1, 2, 6
 
 
 @njit(cache=True)
@@ -62,8 +66,10 @@ def polygon_gap(px: float, py: float, poly: np.ndarray) -> tuple[float, float, f
 def _impact(
     out: np.ndarray, power: np.ndarray, slot: int, s: np.ndarray, seg_node: int, holder: int,
     px: float, py: float, nx: float, ny: float, depth: float, law: np.ndarray, v_reg: float,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:  # fmt: skip
-    """IMPACT at the contact point p (on the holder's surface), normal n from the holder to the segment."""
+    """IMPACT at the contact point p (on the holder's surface), normal n from the holder to the segment; its
+    normal force and friction logged under ``slot`` and ``slot + 1`` (``kernel_base.log_force``)."""
     vsx, vsy = _point_velocity(s, seg_node, px, py)
     vhx, vhy = _point_velocity(s, holder, px, py)
     vx, vy = vsx - vhx, vsy - vhy
@@ -77,11 +83,16 @@ def _impact(
     tx, ty = vx - vn * nx, vy - vn * ny
     vt = math.sqrt(tx * tx + ty * ty)
     fx, fy = fn * nx, fn * ny
+    rec_i, rec_f, rs = log
+    log_force(rec_i, rec_f, rs, slot, s, seg_node, px, py, fx, fy, 0.0)
+    log_force(rec_i, rec_f, rs, slot, s, holder, px, py, -fx, -fy, 0.0)
     if vt > 0.0:
         ft = law[T_MU] * fn * min(vt / v_reg, 1.0)
         fx -= ft * tx / vt
         fy -= ft * ty / vt
         power[slot + 1] += ft * vt
+        log_force(rec_i, rec_f, rs, slot + 1, s, seg_node, px, py, -ft * tx / vt, -ft * ty / vt, 0.0)
+        log_force(rec_i, rec_f, rs, slot + 1, s, holder, px, py, ft * tx / vt, ft * ty / vt, 0.0)
     _apply(out, s, seg_node, px, py, fx, fy)
     _apply(out, s, holder, px, py, -fx, -fy)
 
@@ -89,7 +100,7 @@ def _impact(
 @njit(cache=True)
 def tooth_forces(
     s: np.ndarray, out: np.ndarray, power: np.ndarray, slot: int, seg: np.ndarray, edge: np.ndarray,
-    sprocket: int, teeth: np.ndarray, law: np.ndarray, v_reg: float,
+    sprocket: int, teeth: np.ndarray, law: np.ndarray, v_reg: float, log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:  # fmt: skip
     """Every segment's two tooth-hole edges against every tooth of the sprocket (node ``sprocket``).
 
@@ -121,42 +132,4 @@ def tooth_forces(
                     continue  # clear of this tooth (the cheap test that keeps the polygon test to one or two)
                 gap, nx, ny, qx, qy = polygon_gap(px, py, world[j])
                 if gap < r:
-                    _impact(out, power, slot, s, i, sprocket, qx, qy, nx, ny, r - gap, law, v_reg)
-
-
-@njit(cache=True)
-def add_tooth_forces(
-    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray, out: np.ndarray, power: np.ndarray,
-    slot: int, seg: np.ndarray, edge: np.ndarray, sprocket: int, teeth: np.ndarray, law: np.ndarray, v_reg: float,
-) -> None:  # fmt: skip
-    """``tooth_forces`` at the system state ``q``, ``qt``, ADDED into ``out`` (after ``track_forces``). Only the
-    sprocket's and the nearby segments' states are computed (the others stay nan: skipped), for speed."""
-    s = np.full((ref.shape[0], 8), np.nan)
-    _state(s, q, qt, ref, idx, sprocket)
-    ox, oy = s[sprocket, 0], s[sprocket, 1]
-    for m in range(seg.shape[0]):
-        i = seg[m]
-        if edge[2] <= math.hypot(ref[i, 0] + q[idx[i]] - ox, ref[i, 1] + q[idx[i] + 1] - oy) <= edge[3]:
-            _state(s, q, qt, ref, idx, i)
-    tooth_forces(s, out, power, slot, seg, edge, sprocket, teeth, law, v_reg)
-
-
-@njit(cache=True)
-def _state(s: np.ndarray, q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray, j: int) -> None:
-    """Row j of ``track_kernel.node_states`` (X, Y, angle, vX, vY, omega, cos, sin), for one node."""
-    s[j] = node_states(q, qt, ref[j : j + 1], idx[j : j + 1])[0]
-
-
-def warm_up() -> None:
-    """Compile (or load from numba's cache) the tooth kernel once."""
-    one = np.zeros((1, 4, 2))
-    one[0] = [[1.0, 0.0], [2.0, 0.0], [2.0, 1.0], [1.0, 1.0]]
-    add_tooth_forces(
-        np.zeros(6), np.zeros(6), np.zeros((2, 3)), np.array([0, 3], dtype=np.int64), np.zeros(6), np.zeros(2), 0,
-        np.array([0], dtype=np.int64), np.array([0.01, 0.005, 0.0, 10.0]), 1, one, np.array([1e7, 1.5, 100, 5e-4, 0.6]),
-        0.1,
-    )  # fmt: skip
-
-
-if __name__ == "__main__":
-    warm_up()
+                    _impact(out, power, slot, s, i, sprocket, qx, qy, nx, ny, r - gap, law, v_reg, log)

@@ -28,10 +28,10 @@ import numpy as np
 
 from telasto.sim import contacts as ct
 from telasto.sim import sprocket as sprocket_geometry
-from telasto.sim import tooth_kernel as tok
 from telasto.sim import track_kernel as tk
 from telasto.sim.chain import CompiledChain
 from telasto.sim.chain_kernel import new_memory
+from telasto.sim.kernel_base import new_log
 from telasto.sim.rig import ContactParams, Type1Rig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
 
@@ -79,6 +79,10 @@ class Teeth:
     edge: np.ndarray
     law: np.ndarray
 
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``track_forces``'s (teeth, tooth) arguments (``tooth_kernel.TOOTH_*``)."""
+        return self.polygons, np.concatenate(([self.node, self.slot], self.edge, self.law)).astype(float)
+
 
 @dataclass
 class TrackElement:
@@ -106,6 +110,9 @@ class TrackElement:
     bend_offsets: np.ndarray = field(init=False)
     idx: np.ndarray = field(init=False)
     out: np.ndarray = field(init=False)
+    tooth_arrays: tuple[np.ndarray, np.ndarray] = field(init=False)
+    # the force log (kernel_base.log_force: rec_i, rec_f, rec_state), switched on by the loss audit
+    log: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False)
     _system: Any = field(init=False, default=None)
 
     def bind(self, mbs: Any) -> None:
@@ -117,6 +124,9 @@ class TrackElement:
         self.bend_offsets = _bend_offsets(self.ref[self.seg, 2])
         self.power = np.zeros(len(self.power_names))
         self.memory, self.clock = new_memory(len(self.seg), self.branches.shape[1])
+        self.tooth_arrays = tk.no_teeth() if self.teeth is None else self.teeth.kernel_arrays()
+        # room for every joint's 6 records, 4 per contact (up to 3 a segment) and the bearings' 4
+        self.log = new_log(18 * len(self.seg) + 4 * len(self.bearings) + 64)
         self._system = mbs.systemData
 
     def forces(self, q: np.ndarray, qt: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -125,13 +135,8 @@ class TrackElement:
         tk.track_forces(
             q, qt, self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere,
             self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power,
-            self.bearings, self.branches, self.memory, self.clock, t,
+            self.bearings, self.branches, self.memory, self.clock, t, *self.tooth_arrays, *self.log,
         )  # fmt: skip
-        if (teeth := self.teeth) is not None:
-            tok.add_tooth_forces(
-                q, qt, self.ref, self.idx, self.out, self.power, teeth.slot, self.seg, teeth.edge, teeth.node,
-                teeth.polygons, teeth.law, self.v_reg,
-            )  # fmt: skip
         self.calls += 1
         return self.out
 

@@ -30,6 +30,10 @@ from telasto.sim.chain_kernel import P_BENDING as P_BENDING  # the slots, re-exp
 from telasto.sim.chain_kernel import P_JOINT_ACROSS as P_JOINT_ACROSS
 from telasto.sim.chain_kernel import P_JOINT_ALONG as P_JOINT_ALONG
 from telasto.sim.chain_kernel import chain_forces as joint_forces
+from telasto.sim.kernel_base import apply_force as _apply
+from telasto.sim.kernel_base import log_force, new_log, node_states
+from telasto.sim.kernel_base import point_velocity as _point_velocity
+from telasto.sim.tooth_kernel import TOOTH_EDGE, TOOTH_LAW, TOOTH_NODE, TOOTH_SLOT, tooth_forces
 
 # column layout of the holder circles and the rail line segments (float arrays, one row per item)
 C_NODE, C_X, C_Y, C_RADIUS, C_K, C_D, C_MU, C_SLOT = range(8)
@@ -38,43 +42,6 @@ L_NODE, L_AX, L_AY, L_BX, L_BY, L_K, L_D, L_MU, L_GROUP, L_SLOT = range(10)
 # friction torque, its proportional zone (rad/s), slot (damping; friction at slot + 1)
 B_NODE, B_ANCHOR, B_C_ALONG, B_C_ACROSS, B_EX, B_EY, B_TORQUE, B_ZONE, B_SLOT = range(9)
 # slots 0-2 (the belt's joints along and across the belt, its bending): written by chain_kernel.chain_forces
-
-
-@njit(cache=True)
-def node_states(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray) -> np.ndarray:
-    """Per node: X, Y, angle, vX, vY, omega, cos, sin (world, SI)."""
-    n = idx.shape[0]
-    s = np.empty((n, 8))
-    for j in range(n):
-        i = idx[j]
-        s[j, 0] = ref[j, 0] + q[i]
-        s[j, 1] = ref[j, 1] + q[i + 1]
-        s[j, 2] = ref[j, 2] + q[i + 2]
-        s[j, 3] = qt[i]
-        s[j, 4] = qt[i + 1]
-        s[j, 5] = qt[i + 2]
-        s[j, 6] = math.cos(s[j, 2])
-        s[j, 7] = math.sin(s[j, 2])
-    return s
-
-
-@njit(cache=True)
-def _apply(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float) -> None:
-    """Add force (fx, fy) acting at world point (px, py) to node ``node`` (force and moment about the node)."""
-    if node < 0:
-        return
-    out[3 * node] += fx
-    out[3 * node + 1] += fy
-    out[3 * node + 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx
-
-
-@njit(cache=True)
-def _point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[float, float]:
-    """Velocity of the body point at world (px, py) of node ``node`` (zero for the ground)."""
-    if node < 0:
-        return 0.0, 0.0
-    w = s[node, 5]
-    return s[node, 3] - w * (py - s[node, 1]), s[node, 4] + w * (px - s[node, 0])
 
 
 @njit(cache=True)
@@ -95,9 +62,11 @@ def _contact(
     v_reg: float,
     power: np.ndarray,
     slot: int,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
     """Sphere (centre c, radius r, on ``seg_node``) against the holder point h at contact distance ``reach``;
-    the power its normal force and its friction absorb into ``power[slot]`` and ``power[slot + 1]``."""
+    the power its normal force and its friction absorb into ``power[slot]`` and ``power[slot + 1]``, and both
+    forces into the force log ``log`` (``kernel_base.log_force``) under those slots."""
     dx, dy = cx - hx, cy - hy
     dist = math.sqrt(dx * dx + dy * dy)
     gap = dist - reach
@@ -116,11 +85,16 @@ def _contact(
     vt = math.sqrt(tx * tx + ty * ty)
     fx, fy = fn * nx, fn * ny
     power[slot] -= fn * vn
+    rec_i, rec_f, rs = log
+    log_force(rec_i, rec_f, rs, slot, s, seg_node, px, py, fx, fy, 0.0)
+    log_force(rec_i, rec_f, rs, slot, s, holder, px, py, -fx, -fy, 0.0)
     if vt > 0.0:
         ft = mu * fn * min(vt / v_reg, 1.0) / vt
         fx -= ft * tx
         fy -= ft * ty
         power[slot + 1] += ft * vt * vt
+        log_force(rec_i, rec_f, rs, slot + 1, s, seg_node, px, py, -ft * tx, -ft * ty, 0.0)
+        log_force(rec_i, rec_f, rs, slot + 1, s, holder, px, py, ft * tx, ft * ty, 0.0)
     _apply(out, s, seg_node, px, py, fx, fy)
     _apply(out, s, holder, px, py, -fx, -fy)
 
@@ -159,6 +133,7 @@ def contact_forces(
     n_groups: int,
     v_reg: float,
     power: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
     """Every segment's joint sphere against the holder circles and, per rail polyline, its closest segment.
 
@@ -184,7 +159,7 @@ def contact_forces(
             if abs(cx - centres[j, 0]) < reach and abs(cy - centres[j, 1]) < reach:
                 row = circles[j]
                 _contact(out, s, i, cx, cy, r, int(row[C_NODE]), centres[j, 0], centres[j, 1], reach,
-                         row[C_K], row[C_D], row[C_MU], v_reg, power, int(row[C_SLOT]))  # fmt: skip
+                         row[C_K], row[C_D], row[C_MU], v_reg, power, int(row[C_SLOT]), log)  # fmt: skip
         best[:, 0] = np.inf
         for j in range(lines.shape[0]):
             ax, ay, bx, by = ends[j, 0], ends[j, 1], ends[j, 2], ends[j, 3]
@@ -203,16 +178,21 @@ def contact_forces(
                 row = int(best[g, 3])
                 _contact(out, s, i, cx, cy, r, int(lines[row, L_NODE]), best[g, 1], best[g, 2], r,
                          lines[row, L_K], lines[row, L_D], lines[row, L_MU], v_reg, power,
-                         int(lines[row, L_SLOT]))  # fmt: skip
+                         int(lines[row, L_SLOT]), log)  # fmt: skip
 
 
 @njit(cache=True)
-def bearing_power(s: np.ndarray, bearings: np.ndarray, power: np.ndarray) -> None:
-    """Add the power the holders' bearing dampers and bearing friction absorb (rows: ``B_*`` columns)."""
+def bearing_power(
+    s: np.ndarray, bearings: np.ndarray, power: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> None:
+    """Add the power the holders' bearing dampers and bearing friction absorb (rows: ``B_*`` columns), and log
+    the forces those Exudyn connectors set at this state (damping: slot, friction torque: slot + 1)."""
+    rec_i, rec_f, rs = log
     for j in range(bearings.shape[0]):
         row = bearings[j]
         node, anchor = int(row[B_NODE]), int(row[B_ANCHOR])
-        vax, vay = _point_velocity(s, anchor, s[node, 0], s[node, 1])
+        px, py = s[node, 0], s[node, 1]
+        vax, vay = _point_velocity(s, anchor, px, py)
         vx, vy = s[node, 3] - vax, s[node, 4] - vay
         ex, ey = row[B_EX], row[B_EY]
         w = s[node, 5]
@@ -223,8 +203,16 @@ def bearing_power(s: np.ndarray, bearings: np.ndarray, power: np.ndarray) -> Non
         along, across = vx * ex + vy * ey, vy * ex - vx * ey
         slot = int(row[B_SLOT])
         power[slot] += row[B_C_ALONG] * along * along + row[B_C_ACROSS] * across * across
+        f_along, f_across = -row[B_C_ALONG] * along, -row[B_C_ACROSS] * across  # on the node
+        fx, fy = f_along * ex - f_across * ey, f_along * ey + f_across * ex
+        log_force(rec_i, rec_f, rs, slot, s, node, px, py, fx, fy, 0.0)
+        log_force(rec_i, rec_f, rs, slot, s, anchor, px, py, -fx, -fy, 0.0)
         if row[B_TORQUE] > 0.0:
-            power[slot + 1] += row[B_TORQUE] * min(abs(w) / row[B_ZONE], 1.0) * abs(w)
+            torque = row[B_TORQUE] * min(abs(w) / row[B_ZONE], 1.0)
+            power[slot + 1] += torque * abs(w)
+            torque = -torque if w > 0.0 else torque  # against the relative spin
+            log_force(rec_i, rec_f, rs, slot + 1, s, node, px, py, 0.0, 0.0, torque)
+            log_force(rec_i, rec_f, rs, slot + 1, s, anchor, px, py, 0.0, 0.0, -torque)
 
 
 @njit(cache=True)
@@ -250,22 +238,38 @@ def track_forces(
     memory: np.ndarray,
     clock: np.ndarray,
     t: float,
+    teeth: np.ndarray,
+    tooth: np.ndarray,
+    rec_i: np.ndarray,
+    rec_f: np.ndarray,
+    rec_state: np.ndarray,
 ) -> None:
     """All forces of the element at time ``t`` into ``out`` (3 per element node): the segments' weight
     ``weight_n`` along -Y and their loads ``seg_loads`` (n_seg, 3: X, Y, moment; the snow's, else zero), the
     chain (none if ``chain`` is empty; ``chain`` = [half pitch, joint laws], ``branches``, ``memory``,
-    ``clock``: ``chain_kernel.chain_forces``) and the contacts; the absorbed powers added into ``power``."""
+    ``clock``: ``chain_kernel.chain_forces``), the contacts and the tooth profile (none if ``teeth`` is empty:
+    ``teeth`` (n, 4, 2) the tooth polygons and ``tooth`` the rest, ``tooth_kernel.TOOTH_*``); the absorbed
+    powers added into ``power``, the dissipative forces into the force log (``kernel_base.log_force``)."""
     out[:] = 0.0
     s = node_states(q, qt, ref, idx)
+    log = (rec_i, rec_f, rec_state)
     for m in range(seg.shape[0]):
         k = 3 * seg[m]
         out[k] += seg_loads[m, 0]
         out[k + 1] += seg_loads[m, 1] - weight_n
         out[k + 2] += seg_loads[m, 2]
     if chain.shape[0] > 0:
-        joint_forces(s, out, seg, bend_offsets, chain[0], chain[1:], branches, memory, clock, t, power)
-    contact_forces(s, out, seg, sphere, circles, lines, n_groups, v_reg, power)
-    bearing_power(s, bearings, power)
+        joint_forces(s, out, seg, bend_offsets, chain[0], chain[1:], branches, memory, clock, t, power, log)
+    contact_forces(s, out, seg, sphere, circles, lines, n_groups, v_reg, power, log)
+    bearing_power(s, bearings, power, log)
+    if teeth.shape[0] > 0:
+        edge, law = tooth[TOOTH_EDGE:TOOTH_LAW], tooth[TOOTH_LAW:]
+        tooth_forces(s, out, power, int(tooth[TOOTH_SLOT]), seg, edge, int(tooth[TOOTH_NODE]), teeth, law, v_reg, log)
+
+
+def no_teeth() -> tuple[np.ndarray, np.ndarray]:
+    """``track_forces``'s teeth arguments for no tooth profile."""
+    return np.zeros((0, 4, 2)), np.zeros(11)
 
 
 def warm_up() -> None:
@@ -275,7 +279,7 @@ def warm_up() -> None:
         np.zeros(3 * n), np.zeros(3 * n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64), np.zeros(3 * n),
         np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(7), np.array([0.01, 0.01]), np.zeros((0, 8)),
         np.zeros((0, 10)), 1, 0.1, 0.0, np.zeros((n, 3)), np.zeros(3), np.zeros((0, 9)), np.ones((10, 1)),
-        np.zeros((2, n, 6)), np.zeros(3), 0.0,
+        np.zeros((2, n, 6)), np.zeros(3), 0.0, *no_teeth(), *new_log(1),
     )  # fmt: skip
 
 

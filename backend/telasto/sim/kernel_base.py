@@ -1,0 +1,81 @@
+"""Helpers the compiled track kernels share (numba): node states, applying a force, and logging it for the audit.
+
+Exudyn plane X, Y; angles about +Z; SI units. Node -1 is the ground (no state, forces on it are dropped).
+
+Force log (the loss budget's end-of-step accounting, ``sim/losses.py``): while it is on, every law also writes
+the generalized force (X, Y, moment about the node) it sets on each node, tagged with its loss slot, into one
+of two record buffers: ``rec_i`` (2, cap, 2) int [slot, node], ``rec_f`` (2, cap, 3) and ``rec_state`` int
+[buffer being written, records in buffer 0, in buffer 1, on, records dropped for lack of room].
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from numba import njit
+
+S_BUFFER, S_COUNT0, S_COUNT1, S_ON, S_DROPPED = range(5)
+
+
+@njit(cache=True)
+def node_states(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray) -> np.ndarray:
+    """Per node: X, Y, angle, vX, vY, omega, cos, sin (world, SI)."""
+    n = idx.shape[0]
+    s = np.empty((n, 8))
+    for j in range(n):
+        i = idx[j]
+        s[j, 0] = ref[j, 0] + q[i]
+        s[j, 1] = ref[j, 1] + q[i + 1]
+        s[j, 2] = ref[j, 2] + q[i + 2]
+        s[j, 3] = qt[i]
+        s[j, 4] = qt[i + 1]
+        s[j, 5] = qt[i + 2]
+        s[j, 6] = math.cos(s[j, 2])
+        s[j, 7] = math.sin(s[j, 2])
+    return s
+
+
+@njit(cache=True)
+def apply_force(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float) -> None:
+    """Add force (fx, fy) acting at world point (px, py) to node ``node`` (force and moment about the node)."""
+    if node < 0:
+        return
+    out[3 * node] += fx
+    out[3 * node + 1] += fy
+    out[3 * node + 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx
+
+
+@njit(cache=True)
+def point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[float, float]:
+    """Velocity of the body point at world (px, py) of node ``node`` (zero for the ground)."""
+    if node < 0:
+        return 0.0, 0.0
+    w = s[node, 5]
+    return s[node, 3] - w * (py - s[node, 1]), s[node, 4] + w * (px - s[node, 0])
+
+
+@njit(cache=True)
+def log_force(
+    rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, slot: int, s: np.ndarray, node: int,
+    px: float, py: float, fx: float, fy: float, moment: float,
+) -> None:  # fmt: skip
+    """Log force (fx, fy) at world (px, py) plus ``moment`` on ``node`` under ``slot`` (when the log is on)."""
+    if node < 0 or rs[S_ON] == 0:
+        return
+    b = rs[S_BUFFER]
+    n = rs[S_COUNT0 + b]
+    if n >= rec_i.shape[1]:
+        rs[S_DROPPED] += 1
+        return
+    rec_i[b, n, 0] = slot
+    rec_i[b, n, 1] = node
+    rec_f[b, n, 0] = fx
+    rec_f[b, n, 1] = fy
+    rec_f[b, n, 2] = (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
+    rs[S_COUNT0 + b] = n + 1
+
+
+def new_log(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty, switched-off force log (rec_i, rec_f, rec_state) with room for ``capacity`` records a call."""
+    return np.zeros((2, capacity, 2), dtype=np.int64), np.zeros((2, capacity, 3)), np.zeros(5, dtype=np.int64)
