@@ -19,9 +19,13 @@ return), ``friction``, ``bearing``, ``tensioner`` and ``bearing_friction``.
 
 from __future__ import annotations
 
+import math
 from typing import Any, Protocol
 
 import numpy as np
+
+from telasto.sim.audit_kernel import settle_step
+from telasto.sim.kernel_base import S_ON
 
 
 class PowerSource(Protocol):
@@ -31,6 +35,13 @@ class PowerSource(Protocol):
     power_names: list[str]
 
     def take_power(self) -> tuple[np.ndarray, int]: ...
+
+
+class LoggedSource(PowerSource, Protocol):
+    """A source that also logs its forces (``kernel_base.log_force``): the end-of-step accounting."""
+
+    log: tuple[np.ndarray, np.ndarray, np.ndarray]
+    idx: np.ndarray
 
 
 def rigid_body_masses(mbs: Any) -> np.ndarray:
@@ -46,10 +57,19 @@ def rigid_body_masses(mbs: Any) -> np.ndarray:
 
 
 class LossAudit:
-    """Per-step integration of the absorbed powers and of the motor's work inside ``window`` (s)."""
+    """Per-step integration of the absorbed energies and of the motor's work inside ``window`` (s).
+
+    ``end_of_step`` (Velocity Verlet, a source with a force log): each law's and the motor's work as the
+    integrator does it (``audit_kernel.settle_step``); otherwise (RK44) the mean over a step's calls of the
+    power each law reports, times the step, and the motor's torque times the sprocket's rotation."""
 
     def __init__(
-        self, source: PowerSource, window: tuple[float, float], sprocket_angle_index: int, masses: np.ndarray
+        self,
+        source: PowerSource,
+        window: tuple[float, float],
+        sprocket_angle_index: int,
+        masses: np.ndarray,
+        end_of_step: bool = True,
     ) -> None:
         self.source, self.window, self._angle, self._masses = source, window, sprocket_angle_index, masses
         self.energy_j = np.zeros(len(source.power_names))
@@ -57,29 +77,65 @@ class LossAudit:
         self.duration_s = 0.0
         self.kinetic_j: list[float] = []  # at the window's first and latest step
         self.opens_s = window[0] - 1e-3  # the caller may skip ``step`` before this time (a step is < 1 ms)
-        self._last: tuple[float, float, float] | None = None  # (time, sprocket angle, torque of the step)
+        self.end_of_step = end_of_step and hasattr(source, "log")
+        self._v_prev = np.zeros(masses.size)  # end-of-step velocities of the previous step
+        self._last: tuple[float, float, float | None] | None = None
+        self._last_mean: tuple[float, float, float] | None = None  # (time, sprocket angle, torque of the step)
 
     def step(self, mbs: Any, t: float, torque_nm: float) -> None:
-        """Close the step that ended at ``t`` and open the next, driven by ``torque_nm`` (call every pre-step)."""
+        """Close the step that ended at ``t`` and open the next, driven by ``torque_nm`` (call every pre-step
+        from ``opens_s`` on; after the window ``opens_s`` is infinite)."""
+        if self.end_of_step:
+            self._step_end_of_step(mbs, t, torque_nm)
+        else:
+            self._step_mean_power(mbs, t, torque_nm)
+
+    def _step_end_of_step(self, mbs: Any, t: float, torque_nm: float) -> None:
+        """``_last`` = (time of the previous pre-step, torque of this step's call, torque of the call before)."""
+        source: Any = self.source
+        rec_i, rec_f, rs = source.log
+        v = mbs.systemData.GetODE2Coordinates_t(copy=False)
+        if self._last is None:  # switch the log on: the next call is the first one logged
+            rs[:] = 0
+            rs[S_ON] = 1
+            self._v_prev[:] = v
+            self._last = (t, torque_nm, None)
+            return
+        t0, torque, torque0 = self._last
+        h = t - t0
+        inside = torque0 is not None and self.window[0] <= t0 and t <= self.window[1] + 1e-12
+        if inside:
+            if not self.kinetic_j:
+                self.kinetic_j = [self._kinetic(self._v_prev)] * 2
+            self.motor_j += 0.25 * h * (torque0 + torque) * (self._v_prev[self._angle] + v[self._angle])
+            self.duration_s += h
+        settle_step(rec_i, rec_f, rs, source.idx, self._v_prev, v, 0.25 * h if inside else 0.0, self.energy_j)
+        if inside and t + h > self.window[1] + 1e-12:  # the window's last step: its end state; the log off
+            self.kinetic_j[1] = self._kinetic(v)
+            rs[S_ON] = 0
+            self.opens_s = math.inf
+        self._last = (t, torque_nm, torque)
+
+    def _step_mean_power(self, mbs: Any, t: float, torque_nm: float) -> None:
         angle = float(mbs.systemData.GetODE2Coordinates(copy=False)[self._angle])
         power, calls = self.source.take_power()
-        if self._last is not None:
-            t0, angle0, torque0 = self._last
+        if self._last_mean is not None:
+            t0, angle0, torque0 = self._last_mean
             if self.window[0] <= t0 and t <= self.window[1] + 1e-12:
+                v = mbs.systemData.GetODE2Coordinates_t(copy=False)
                 if not self.kinetic_j:
-                    self.kinetic_j = [self._kinetic(mbs)] * 2
+                    self.kinetic_j = [self._kinetic(v)] * 2
                 h = t - t0
                 self.energy_j += (h / max(calls, 1)) * power
                 self.motor_j += torque0 * (angle - angle0)
                 self.duration_s += h
                 if t + h > self.window[1] + 1e-12:  # the window's last step: its end state
-                    self.kinetic_j[1] = self._kinetic(mbs)
+                    self.kinetic_j[1] = self._kinetic(v)
         power[:] = 0.0
-        self._last = (t, angle, torque_nm)
+        self._last_mean = (t, angle, torque_nm)
 
-    def _kinetic(self, mbs: Any) -> float:
-        v = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
-        return 0.5 * float(np.dot(self._masses, v * v))
+    def _kinetic(self, v: np.ndarray) -> float:
+        return 0.5 * float(np.dot(self._masses, np.asarray(v) ** 2))
 
     def budget(self) -> dict[str, Any] | None:
         """Mean powers (W) over the part of the window the run covered; None before the window."""

@@ -97,7 +97,9 @@ class Recorder(DivergenceWatch):
         element = built.general_contact
         # the loss budget needs the compiled element's power slots (the Exudyn-item formulation has none)
         self.losses = (
-            LossAudit(element, s.window_s, self._spr + 2, rigid_body_masses(built.mbs))
+            LossAudit(
+                element, s.window_s, self._spr + 2, rigid_body_masses(built.mbs), s.integrator == "VelocityVerlet"
+            )
             if isinstance(element, TrackElement)
             else None
         )

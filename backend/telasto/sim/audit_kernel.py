@@ -1,0 +1,44 @@
+"""The loss audit's compiled step (numba): each logged force's work over a step, as the integrator does it.
+
+Exudyn's explicit Velocity Verlet evaluates the forces once per step, at the end position q(n+1) with the
+half-step velocity v(n) + h a(n) / 2, and closes the step with v(n+1) = v(n) + h (a(n) + a(n+1)) / 2. With a
+constant mass matrix M (2D rigid bodies), the kinetic energy then changes over the step by exactly
+(v(n+1) - v(n)) . M (v(n+1) + v(n)) / 2 = h / 4 (F(n) + F(n+1)) . (v(n) + v(n+1)), summed over the forces:
+that is the work each force does in the scheme. Accounting a law's loss as this work, with its generalized
+forces of two consecutive calls (the force log, ``kernel_base.log_force``) and the end-of-step velocities,
+closes the budget up to the conservative forces' trapezoid error, O(h^2); the power evaluated with the
+half-step velocity leaves an error of order h (docs/physics.md, loss budget).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numba import njit
+
+from telasto.sim.kernel_base import S_BUFFER, S_COUNT0
+
+
+@njit(cache=True)
+def settle_step(
+    rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, idx: np.ndarray, v_prev: np.ndarray, v: np.ndarray,
+    quarter_step_s: float, energy_j: np.ndarray,
+) -> None:  # fmt: skip
+    """Add to ``energy_j[slot]`` the work (J) the logged forces of the last two calls take from the system over
+    the step from the end-of-step velocities ``v_prev`` to ``v`` (system ODE2 vectors; ``idx``: each element
+    node's first index), h / 4 (F(n) + F(n+1)) . (v(n) + v(n+1)) with ``quarter_step_s`` = h / 4 (0: the step
+    only turns the buffers). Then the latest call's buffer becomes the previous one, the other is emptied for
+    the next call, and ``v_prev`` takes ``v``."""
+    if quarter_step_s != 0.0:
+        for b in range(2):
+            for r in range(rs[S_COUNT0 + b]):
+                i = idx[rec_i[b, r, 1]]
+                work = (
+                    rec_f[b, r, 0] * (v_prev[i] + v[i])
+                    + rec_f[b, r, 1] * (v_prev[i + 1] + v[i + 1])
+                    + rec_f[b, r, 2] * (v_prev[i + 2] + v[i + 2])
+                )
+                energy_j[rec_i[b, r, 0]] -= quarter_step_s * work
+    other = 1 - rs[S_BUFFER]
+    rs[S_BUFFER] = other
+    rs[S_COUNT0 + other] = 0
+    v_prev[:] = v
