@@ -2,7 +2,8 @@
 
 - Closure: on the product's thesis sled in steady running the named mechanisms, the kinetic energy's change
   and the remainder add up to the motor power, and the remainder is under 1 % of it (measured -0.16 %,
-  25 km/h, window 3.5-5 s).
+  25 km/h, window 3.5-5 s), at 80 km/h too (measured 0.04 %; 5.2 % when each law's power is taken at the
+  integrator's half-step velocity instead of its work over the step, ``sim/audit_kernel.py``).
 - Limit case: with frictionless, undamped contacts and no bearing friction the belt's dampers are the only
   real loss: they take nearly all the motor's power, and halving them lowers it by what the budget says they
   lost. (Not in proportion: a less damped belt vibrates more. A fully undamped belt is chaotic and leaves its
@@ -33,6 +34,14 @@ def test_budget_of_the_thesis_sled_closes_within_one_percent() -> None:
     assert all(w > -0.005 * motor for w in budget["mechanisms_w"].values()), budget  # losses, not sources
     for name in ("belt_bending", "rail:friction", "sprocket:impact", "r_armwheel:bearing_friction"):
         assert budget["mechanisms_w"][name] > 0.001 * motor, name
+
+
+def test_budget_closes_within_one_percent_at_80_kmh() -> None:
+    summary = simulate(thesis_type1_rig(), SimSettings(speed_kmh=80, end_time_s=5.0, window_s=(3.5, 5.0))).summary
+    budget = summary["loss_budget"]
+    assert summary["status"] == "succeeded"
+    assert budget["motor_w"] == pytest.approx(summary["power_w"], rel=0.01)
+    assert abs(budget["remainder_pct"]) < 1.0, budget
 
 
 def _lossless_holders(rig: Type1Rig, belt_damping_factor: float) -> Type1Rig:

@@ -18,6 +18,16 @@ from numba import njit
 from telasto.sim.kernel_base import S_BUFFER, S_COUNT0
 
 
+@njit(cache=True, inline="always")
+def _work(rec_f: np.ndarray, b: int, row: int, i: int, v_prev: np.ndarray, v: np.ndarray) -> float:
+    """Logged force row ``row`` of buffer b dotted with v_prev + v at the node's first index i."""
+    return (
+        rec_f[b, row, 0] * (v_prev[i] + v[i])
+        + rec_f[b, row, 1] * (v_prev[i + 1] + v[i + 1])
+        + rec_f[b, row, 2] * (v_prev[i + 2] + v[i + 2])
+    )
+
+
 @njit(cache=True)
 def settle_step(
     rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, idx: np.ndarray, v_prev: np.ndarray, v: np.ndarray,
@@ -28,17 +38,18 @@ def settle_step(
     node's first index), h / 4 (F(n) + F(n+1)) . (v(n) + v(n+1)) with ``quarter_step_s`` = h / 4 (0: the step
     only turns the buffers). Then the latest call's buffer becomes the previous one, the other is emptied for
     the next call, and ``v_prev`` takes ``v``."""
+    n_dense = rec_f.shape[1] - rec_i.shape[1]
+    n_nodes = n_dense // 3
     if quarter_step_s != 0.0:
         for b in range(2):
+            for slot in range(3 if n_nodes > 0 else 0):  # the belt's dense rows
+                for node in range(n_nodes):
+                    energy_j[slot] -= quarter_step_s * _work(rec_f, b, slot * n_nodes + node, idx[node], v_prev, v)
             for r in range(rs[S_COUNT0 + b]):
-                i = idx[rec_i[b, r, 1]]
-                work = (
-                    rec_f[b, r, 0] * (v_prev[i] + v[i])
-                    + rec_f[b, r, 1] * (v_prev[i + 1] + v[i + 1])
-                    + rec_f[b, r, 2] * (v_prev[i + 2] + v[i + 2])
-                )
+                work = _work(rec_f, b, n_dense + r, idx[rec_i[b, r, 1]], v_prev, v)
                 energy_j[rec_i[b, r, 0]] -= quarter_step_s * work
     other = 1 - rs[S_BUFFER]
     rs[S_BUFFER] = other
     rs[S_COUNT0 + other] = 0
+    rec_f[other, :n_dense, :] = 0.0
     v_prev[:] = v

@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from telasto.sim.kernel_base import S_ON, log_force
+from telasto.sim.kernel_base import S_ON, log_dense
 
 P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING = range(3)  # the loss budget's slots (track_element.FIXED_SLOTS)
 
@@ -168,22 +168,23 @@ def chain_forces(
         _apply(out, s, b, fx, fy, -gx, -gy, frame - moment)
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")
 def _log_joint(
     log: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray, a: int, b: int, rx: float, ry: float,
     fx: float, fy: float, ex: float, ey: float, u: float, v: float, d_l: float, d_s: float, d_b: float,
 ) -> None:  # fmt: skip
     """Log joint a-b's non-elastic forces d_l (along), d_s (across), d_b (bending moment) as ``chain_forces``
     applies them: at the rear joint (rx, ry) of a and the front joint (fx, fy) of b, with the frame moments."""
-    rec_i, rec_f, rs = log
+    _, rec_f, rs = log
+    n = s.shape[0]
     gx, gy, frame = d_l * ex, d_l * ey, -0.5 * d_l * v
-    log_force(rec_i, rec_f, rs, P_JOINT_ALONG, s, a, rx, ry, gx, gy, frame)
-    log_force(rec_i, rec_f, rs, P_JOINT_ALONG, s, b, fx, fy, -gx, -gy, frame)
+    log_dense(rec_f, rs, n, P_JOINT_ALONG, s, a, rx, ry, gx, gy, frame)
+    log_dense(rec_f, rs, n, P_JOINT_ALONG, s, b, fx, fy, -gx, -gy, frame)
     gx, gy, frame = -d_s * ey, d_s * ex, 0.5 * d_s * u
-    log_force(rec_i, rec_f, rs, P_JOINT_ACROSS, s, a, rx, ry, gx, gy, frame)
-    log_force(rec_i, rec_f, rs, P_JOINT_ACROSS, s, b, fx, fy, -gx, -gy, frame)
-    log_force(rec_i, rec_f, rs, P_BENDING, s, a, rx, ry, 0.0, 0.0, d_b)
-    log_force(rec_i, rec_f, rs, P_BENDING, s, b, fx, fy, 0.0, 0.0, -d_b)
+    log_dense(rec_f, rs, n, P_JOINT_ACROSS, s, a, rx, ry, gx, gy, frame)
+    log_dense(rec_f, rs, n, P_JOINT_ACROSS, s, b, fx, fy, -gx, -gy, frame)
+    log_dense(rec_f, rs, n, P_BENDING, s, a, rx, ry, 0.0, 0.0, d_b)
+    log_dense(rec_f, rs, n, P_BENDING, s, b, fx, fy, 0.0, 0.0, -d_b)
 
 
 def new_memory(n_joints: int, n_branches: int) -> tuple[np.ndarray, np.ndarray]:

@@ -4,8 +4,11 @@ Exudyn plane X, Y; angles about +Z; SI units. Node -1 is the ground (no state, f
 
 Force log (the loss budget's end-of-step accounting, ``sim/losses.py``): while it is on, every law also writes
 the generalized force (X, Y, moment about the node) it sets on each node, tagged with its loss slot, into one
-of two record buffers: ``rec_i`` (2, cap, 2) int [slot, node], ``rec_f`` (2, cap, 3) and ``rec_state`` int
-[buffer being written, records in buffer 0, in buffer 1, on, records dropped for lack of room].
+of two buffers (the call's and the previous call's). ``rec_f`` (2, 3 n + cap, 3): its first 3 n rows are
+dense, row slot * n + node for the belt's slots 0-2 on the element's n nodes (every joint writes them:
+summing in place is cheaper than a record each), then up to ``cap`` records, tagged by ``rec_i`` (2, cap, 2)
+int [slot, node]; ``rec_state`` int [buffer being written, records in buffer 0, in buffer 1, on, records
+dropped for lack of room].
 """
 
 from __future__ import annotations
@@ -55,7 +58,7 @@ def point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[floa
     return s[node, 3] - w * (py - s[node, 1]), s[node, 4] + w * (px - s[node, 0])
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # inlined: no reference counting of the log's arrays per record
 def log_force(
     rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, slot: int, s: np.ndarray, node: int,
     px: float, py: float, fx: float, fy: float, moment: float,
@@ -70,12 +73,29 @@ def log_force(
         return
     rec_i[b, n, 0] = slot
     rec_i[b, n, 1] = node
-    rec_f[b, n, 0] = fx
-    rec_f[b, n, 1] = fy
-    rec_f[b, n, 2] = (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
+    row = rec_f.shape[1] - rec_i.shape[1] + n
+    rec_f[b, row, 0] = fx
+    rec_f[b, row, 1] = fy
+    rec_f[b, row, 2] = (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
     rs[S_COUNT0 + b] = n + 1
 
 
-def new_log(capacity: int) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """Empty, switched-off force log (rec_i, rec_f, rec_state) with room for ``capacity`` records a call."""
-    return np.zeros((2, capacity, 2), dtype=np.int64), np.zeros((2, capacity, 3)), np.zeros(5, dtype=np.int64)
+@njit(cache=True, inline="always")
+def log_dense(
+    rec_f: np.ndarray, rs: np.ndarray, n_nodes: int, slot: int, s: np.ndarray, node: int,
+    px: float, py: float, fx: float, fy: float, moment: float,
+) -> None:  # fmt: skip
+    """Add force (fx, fy) at world (px, py) plus ``moment`` on ``node`` to the dense rows of belt slot ``slot``
+    (0-2; the caller checks that the log is on)."""
+    row = slot * n_nodes + node
+    b = rs[S_BUFFER]
+    rec_f[b, row, 0] += fx
+    rec_f[b, row, 1] += fy
+    rec_f[b, row, 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
+
+
+def new_log(capacity: int, n_nodes: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """Empty, switched-off force log (rec_i, rec_f, rec_state) of an element of ``n_nodes`` nodes, with room
+    for ``capacity`` records a call."""
+    rec_f = np.zeros((2, 3 * n_nodes + capacity, 3))
+    return np.zeros((2, capacity, 2), dtype=np.int64), rec_f, np.zeros(5, dtype=np.int64)

@@ -97,6 +97,7 @@ class LossAudit:
         v = mbs.systemData.GetODE2Coordinates_t(copy=False)
         if self._last is None:  # switch the log on: the next call is the first one logged
             rs[:] = 0
+            rec_f[:] = 0.0
             rs[S_ON] = 1
             self._v_prev[:] = v
             self._last = (t, torque_nm, None)

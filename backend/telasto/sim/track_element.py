@@ -125,8 +125,8 @@ class TrackElement:
         self.power = np.zeros(len(self.power_names))
         self.memory, self.clock = new_memory(len(self.seg), self.branches.shape[1])
         self.tooth_arrays = tk.no_teeth() if self.teeth is None else self.teeth.kernel_arrays()
-        # room for every joint's 6 records, 4 per contact (up to 3 a segment) and the bearings' 4
-        self.log = new_log(18 * len(self.seg) + 4 * len(self.bearings) + 64)
+        # the belt's joints in dense rows; records: 4 per contact (up to 3 a segment) and the bearings' 4
+        self.log = new_log(12 * len(self.seg) + 4 * len(self.bearings) + 64, len(self.nodes))
         self._system = mbs.systemData
 
     def forces(self, q: np.ndarray, qt: np.ndarray, t: float = 0.0) -> np.ndarray:
