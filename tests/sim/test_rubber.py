@@ -73,3 +73,24 @@ def _viscous_loss_per_cycle_j(damping_ns_per_m: float, amplitude: float, frequen
     velocities = amplitude * w * np.cos(w * h * np.arange(steps + 1))
     forces = damping_ns_per_m * velocities
     return float(np.sum(0.5 * (forces[1:] + forces[:-1]) * np.diff(xs)))
+
+
+def test_the_own_nnls_solves_the_kkt_conditions_as_scipy_does() -> None:
+    """``rubber.nnls`` (the fit's solver, not scipy's: its import costs every run ~0.5 s) on random problems
+    with active bounds: x >= 0, the gradient vanishes on the free unknowns and points out on the bound ones, and
+    the solution is scipy's to round-off."""
+    from scipy.optimize import nnls as scipy_nnls
+    from telasto.sim.rubber import nnls
+
+    rng = np.random.default_rng(7)
+    bound = 0
+    for _ in range(50):
+        a, b = rng.normal(size=(20, 6)), rng.normal(size=20)
+        x = nnls(a, b)
+        w = a.T @ (b - a @ x)
+        assert np.all(x >= 0.0)
+        assert np.abs(w[x > 0.0]) == pytest.approx(0.0, abs=1e-12)
+        assert np.all(w[x == 0.0] <= 1e-12)
+        assert x == pytest.approx(scipy_nnls(a, b)[0], abs=1e-12)
+        bound += int(np.sum(x == 0.0))
+    assert bound > 20  # the bounds were active, not an unconstrained least squares in disguise

@@ -25,7 +25,6 @@ from dataclasses import dataclass, field
 from functools import lru_cache
 
 import numpy as np
-from scipy.optimize import nnls
 
 FIT_POINTS_PER_DECADE = 24
 REFERENCE_ROW_WEIGHT = 1.0e3  # the storage at the reference frequency is a constraint, not one more point
@@ -65,6 +64,31 @@ class MaxwellBranches:
         return self.equilibrium + float(sum(self.stiffness))
 
 
+def nnls(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x >= 0 minimising |a x - b| (Lawson and Hanson's active set method, 1974, ch. 23). Here, not from
+    scipy.optimize: importing that costs ~0.5 s of CPU in every run's process for a fit of a few unknowns."""
+    n = a.shape[1]
+    x, passive = np.zeros(n), np.zeros(n, dtype=bool)
+    tol = 10.0 * np.finfo(float).eps * np.abs(a).sum(axis=0).max() * max(a.shape)
+    for _ in range(3 * n):
+        w = a.T @ (b - a @ x)  # the negative gradient: a free unknown with w > 0 would lower the residual
+        if passive.all() or np.max(np.where(passive, -np.inf, w)) <= tol:
+            break
+        passive[int(np.argmax(np.where(passive, -np.inf, w)))] = True
+        while True:
+            z = np.zeros(n)
+            z[passive] = np.linalg.lstsq(a[:, passive], b, rcond=None)[0]
+            if np.all(z[passive] > 0.0):
+                x = z
+                break
+            blocking = passive & (z <= 0.0)  # step from x towards z until the first unknown reaches 0
+            alpha = np.min(x[blocking] / (x[blocking] - z[blocking]))
+            x = x + alpha * (z - x)
+            passive &= x > tol
+            x[~passive] = 0.0
+    return x
+
+
 @lru_cache(maxsize=64)  # a fit takes ~1 ms; every model build asks for the same few
 def constant_loss_branches(
     loss_factor: float, band_hz: tuple[float, float], reference_hz: float, branches_per_decade: float = 1.0
@@ -92,7 +116,7 @@ def constant_loss_branches(
     rows = np.vstack([rows, REFERENCE_ROW_WEIGHT * np.hstack([[1.0], ref_real])])
     rhs = np.zeros(len(rows))
     rhs[-1] = REFERENCE_ROW_WEIGHT
-    weights, _ = nnls(rows, rhs)
+    weights = nnls(rows, rhs)
     fitted = MaxwellBranches(float(weights[0]), tuple(float(k) for k in weights[1:]), tuple(taus), reference_hz)
     scale = 1.0 / float(fitted.storage(reference_hz))  # exactly 1 at the reference
     return MaxwellBranches(

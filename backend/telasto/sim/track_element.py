@@ -114,6 +114,8 @@ class TrackElement:
     # the force log (kernel_base.log_force: rec_i, rec_f, rec_state), switched on by the loss audit
     log: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False)
     _system: Any = field(init=False, default=None)
+    _head: tuple[Any, ...] = field(init=False, default=())
+    _tail: tuple[Any, ...] = field(init=False, default=())
 
     def bind(self, mbs: Any) -> None:
         """Read the nodes' reference coordinates and ODE2 indices (after ``mbs.Assemble()``)."""
@@ -128,15 +130,19 @@ class TrackElement:
         # the belt's joints in dense rows; records: 4 per contact (up to 3 a segment) and the bearings' 4
         self.log = new_log(12 * len(self.seg) + 4 * len(self.bearings) + 64, len(self.nodes))
         self._system = mbs.systemData
+        # the kernel's arguments around (q, qt) and t, bound once: a call's 24 attribute reads cost ~1 us
+        self._head = (
+            self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere, self.circles,
+            self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power, self.bearings,
+            self.branches, self.memory, self.clock,
+        )  # fmt: skip
+        self._tail = (*self.tooth_arrays, *self.log)
 
     def forces(self, q: np.ndarray, qt: np.ndarray, t: float = 0.0) -> np.ndarray:
         """Generalized forces (3 per element node) at the system state ``q``, ``qt`` at time ``t`` (s: the
-        hysteretic joints' memory advances when it moves on)."""
-        tk.track_forces(
-            q, qt, self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere,
-            self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power,
-            self.bearings, self.branches, self.memory, self.clock, t, *self.tooth_arrays, *self.log,
-        )  # fmt: skip
+        hysteretic joints' memory advances when it moves on). The element's arrays are bound at ``bind``:
+        change them in place, never rebind them."""
+        tk.track_forces(q, qt, *self._head, t, *self._tail)
         self.calls += 1
         return self.out
 
@@ -150,9 +156,11 @@ class TrackElement:
         """Exudyn's force user function. The system vectors hold the stage state being evaluated (checked for
         VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
         than converting the argument lists."""
-        sd = self._system
-        q_now, qt_now = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
-        return self.forces(q_now, qt_now, t).tolist()
+        sd = self._system  # (``forces`` inlined: a Python frame less per step)
+        tk.track_forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t,
+                        *self._tail)  # fmt: skip
+        self.calls += 1
+        return self.out.tolist()
 
 
 class _Nodes:
