@@ -47,7 +47,7 @@ def _advance_clock(clock: np.ndarray, memory: np.ndarray, t: float) -> bool:
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _branch_force(
     memory: np.ndarray, m: int, j: int, x: float, first: bool, branches: np.ndarray, step: np.ndarray,
     power: np.ndarray,
@@ -104,7 +104,7 @@ def _step_factors(branches: np.ndarray, dt: float) -> np.ndarray:
     return step
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _apply(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float, m: float) -> None:
     """Add force (fx, fy) at world point (px, py) and the moment m to segment node ``node``."""
     out[3 * node] += fx

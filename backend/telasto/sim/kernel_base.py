@@ -39,7 +39,7 @@ def node_states(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, idx: np.ndarray)
     return s
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def apply_force(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float) -> None:
     """Add force (fx, fy) acting at world point (px, py) to node ``node`` (force and moment about the node)."""
     if node < 0:
@@ -49,7 +49,7 @@ def apply_force(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float,
     out[3 * node + 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[float, float]:
     """Velocity of the body point at world (px, py) of node ``node`` (zero for the ground)."""
     if node < 0:

@@ -62,7 +62,7 @@ def polygon_gap(px: float, py: float, poly: np.ndarray) -> tuple[float, float, f
     return dist, (px - qx) / dist, (py - qy) / dist, qx, qy
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _impact(
     out: np.ndarray, power: np.ndarray, slot: int, s: np.ndarray, seg_node: int, holder: int,
     px: float, py: float, nx: float, ny: float, depth: float, law: np.ndarray, v_reg: float,

@@ -44,7 +44,7 @@ B_NODE, B_ANCHOR, B_C_ALONG, B_C_ACROSS, B_EX, B_EY, B_TORQUE, B_ZONE, B_SLOT = 
 # slots 0-2 (the belt's joints along and across the belt, its bending): written by chain_kernel.chain_forces
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _contact(
     out: np.ndarray,
     s: np.ndarray,
