@@ -30,7 +30,7 @@ import math
 import numpy as np
 from numba import njit
 
-from telasto.sim.kernel_base import S_ON, log_dense
+from telasto.sim.kernel_base import S_ON, S_POWER, log_dense
 
 P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING = range(3)  # the loss budget's slots (track_element.FIXED_SLOTS)
 
@@ -50,11 +50,12 @@ def _advance_clock(clock: np.ndarray, memory: np.ndarray, t: float) -> bool:
 @njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _branch_force(
     memory: np.ndarray, m: int, j: int, x: float, first: bool, branches: np.ndarray, step: np.ndarray,
-    power: np.ndarray,
+    power: np.ndarray, want_power: bool,
 ) -> float:  # fmt: skip
     """Sum of direction j's branch stresses of joint m at deformation x (trial row updated); adds to
-    ``power[j]`` the dashpots' power sigma^2 / c (c = k tau), averaged over the step since the accepted state
-    (exact for the deformation linear in the step, closed form; the loss budget multiplies it by the step).
+    ``power[j]`` (if ``want_power``) the dashpots' power sigma^2 / c (c = k tau), averaged over the step since
+    the accepted state (exact for the deformation linear in the step, closed form; the audit multiplies it by
+    the step).
 
     ``step`` rows per branch: exp(-dt/tau), g = tau (1 - exp(-dt/tau)) / dt, q = tau (1 - exp(-2 dt/tau)) / (2 dt)
     (for dt = 0: 1, 1, 1); ``step[3, 0]`` = 1 / dt (0 for dt = 0). With the rate r = dx / dt and the stress a
@@ -75,9 +76,10 @@ def _branch_force(
             sigma = step[0, i] * sigma0 + branches[1 + j, i] * step[1, i] * dx
             memory[1, m, base + i] = sigma
             total += sigma
-            c = branches[4 + j, i]
-            a = sigma0 - c * rate
-            loss += c * rate * rate + 2.0 * a * rate * step[1, i] + a * a * step[2, i] * branches[7 + j, i]
+            if want_power:
+                c = branches[4 + j, i]
+                a = sigma0 - c * rate
+                loss += c * rate * rate + 2.0 * a * rate * step[1, i] + a * a * step[2, i] * branches[7 + j, i]
     else:
         for i in range(nb):
             sigma = memory[0, m, base + i] + branches[1 + j, i] * dx  # no time to relax: the branch springs
@@ -135,6 +137,7 @@ def chain_forces(
     first = _advance_clock(clock, memory, t) if nb > 0 else False
     dt = t - clock[0]
     step = _step_factors(branches, dt)
+    want = log[2][S_POWER] != 0
     n = seg.shape[0]
     for m in range(n):
         a, b = seg[m], seg[(m + 1) % n]
@@ -156,9 +159,9 @@ def chain_forces(
         power[P_BENDING] += c_b * dphi * dphi
         b_l = b_s = b_b = 0.0  # the branches' stresses (x + 0.0 is x: the sums below round as before)
         if nb > 0:
-            b_l = _branch_force(memory, m, 0, u, first, branches, step, power)
-            b_s = _branch_force(memory, m, 1, v, first, branches, step, power)
-            b_b = _branch_force(memory, m, 2, phi, first, branches, step, power)
+            b_l = _branch_force(memory, m, 0, u, first, branches, step, power, want)
+            b_s = _branch_force(memory, m, 1, v, first, branches, step, power, want)
+            b_b = _branch_force(memory, m, 2, phi, first, branches, step, power, want)
         f_l, f_s, moment = k_l * u + c_l * du + b_l, k_s * v + c_s * dv + b_s, k_b * phi + c_b * dphi + b_b
         if log[2][S_ON] != 0:
             _log_joint(log, s, a, b, rx, ry, fx, fy, ex, ey, u, v, c_l * du + b_l, c_s * dv + b_s, c_b * dphi + b_b)

@@ -8,7 +8,8 @@ of two buffers (the call's and the previous call's). ``rec_f`` (2, 3 n + cap, 3)
 dense, row slot * n + node for the belt's slots 0-2 on the element's n nodes (every joint writes them:
 summing in place is cheaper than a record each), then up to ``cap`` records, tagged by ``rec_i`` (2, cap, 2)
 int [slot, node]; ``rec_state`` int [buffer being written, records in buffer 0, in buffer 1, on, records
-dropped for lack of room].
+dropped for lack of room, power wanted: 0 when nobody reads the ``power`` slots (the log replaces them), which
+spares the Maxwell dashpots' closed-form power on every call].
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ import math
 import numpy as np
 from numba import njit
 
-S_BUFFER, S_COUNT0, S_COUNT1, S_ON, S_DROPPED = range(5)
+S_BUFFER, S_COUNT0, S_COUNT1, S_ON, S_DROPPED, S_POWER = range(6)
 
 
 @njit(cache=True)
@@ -98,4 +99,6 @@ def new_log(capacity: int, n_nodes: int = 0) -> tuple[np.ndarray, np.ndarray, np
     """Empty, switched-off force log (rec_i, rec_f, rec_state) of an element of ``n_nodes`` nodes, with room
     for ``capacity`` records a call."""
     rec_f = np.zeros((2, 3 * n_nodes + capacity, 3))
-    return np.zeros((2, capacity, 2), dtype=np.int64), rec_f, np.zeros(5, dtype=np.int64)
+    state = np.zeros(6, dtype=np.int64)
+    state[S_POWER] = 1
+    return np.zeros((2, capacity, 2), dtype=np.int64), rec_f, state

@@ -25,7 +25,7 @@ from typing import Any, Protocol
 import numpy as np
 
 from telasto.sim.audit_kernel import settle_step
-from telasto.sim.kernel_base import S_ON
+from telasto.sim.kernel_base import S_ON, S_POWER
 
 
 class PowerSource(Protocol):
@@ -81,6 +81,8 @@ class LossAudit:
         self._v_prev = np.zeros(masses.size)  # end-of-step velocities of the previous step
         self._last: tuple[float, float, float | None] | None = None
         self._last_mean: tuple[float, float, float] | None = None  # (time, sprocket angle, torque of the step)
+        if self.end_of_step:  # nobody reads the power slots: spare the kernel their branch power
+            self._log_state()[S_POWER] = 0
 
     def step(self, mbs: Any, t: float, torque_nm: float) -> None:
         """Close the step that ended at ``t`` and open the next, driven by ``torque_nm`` (call every pre-step
@@ -96,7 +98,7 @@ class LossAudit:
         rec_i, rec_f, rs = source.log
         v = mbs.systemData.GetODE2Coordinates_t(copy=False)
         if self._last is None:  # switch the log on: the next call is the first one logged
-            rs[:] = 0
+            rs[: S_POWER] = 0
             rec_f[:] = 0.0
             rs[S_ON] = 1
             self._v_prev[:] = v
@@ -105,7 +107,7 @@ class LossAudit:
         t0, torque, torque0 = self._last
         h = t - t0
         inside = torque0 is not None and self.window[0] <= t0 and t <= self.window[1] + 1e-12
-        if inside:
+        if inside and torque0 is not None:
             if not self.kinetic_j:
                 self.kinetic_j = [self._kinetic(self._v_prev)] * 2
             self.motor_j += 0.25 * h * (torque0 + torque) * (self._v_prev[self._angle] + v[self._angle])
@@ -116,6 +118,10 @@ class LossAudit:
             rs[S_ON] = 0
             self.opens_s = math.inf
         self._last = (t, torque_nm, torque)
+
+    def _log_state(self) -> np.ndarray:
+        source: Any = self.source
+        return source.log[2]
 
     def _step_mean_power(self, mbs: Any, t: float, torque_nm: float) -> None:
         angle = float(mbs.systemData.GetODE2Coordinates(copy=False)[self._angle])

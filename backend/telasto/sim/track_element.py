@@ -35,6 +35,7 @@ from telasto.sim.kernel_base import new_log
 from telasto.sim.rig import ContactParams, Type1Rig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
 
+_track_forces: Any = tk.track_forces  # numba's Dispatcher stub takes no star arguments
 FIXED_SLOTS = ("belt_longitudinal", "belt_shear", "belt_bending")  # tk.P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING
 
 
@@ -142,7 +143,7 @@ class TrackElement:
         """Generalized forces (3 per element node) at the system state ``q``, ``qt`` at time ``t`` (s: the
         hysteretic joints' memory advances when it moves on). The element's arrays are bound at ``bind``:
         change them in place, never rebind them."""
-        tk.track_forces(q, qt, *self._head, t, *self._tail)
+        _track_forces(q, qt, *self._head, t, *self._tail)
         self.calls += 1
         return self.out
 
@@ -157,7 +158,7 @@ class TrackElement:
         VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
         than converting the argument lists."""
         sd = self._system  # (``forces`` inlined: a Python frame less per step)
-        tk.track_forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t,
+        _track_forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t,
                         *self._tail)  # fmt: skip
         self.calls += 1
         return self.out.tolist()
