@@ -30,6 +30,8 @@ import math
 import numpy as np
 from numba import njit
 
+from telasto.sim.kernel_base import S_ON, S_POWER, log_dense
+
 P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING = range(3)  # the loss budget's slots (track_element.FIXED_SLOTS)
 
 
@@ -45,14 +47,15 @@ def _advance_clock(clock: np.ndarray, memory: np.ndarray, t: float) -> bool:
     return False
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _branch_force(
     memory: np.ndarray, m: int, j: int, x: float, first: bool, branches: np.ndarray, step: np.ndarray,
-    power: np.ndarray,
+    power: np.ndarray, want_power: bool,
 ) -> float:  # fmt: skip
     """Sum of direction j's branch stresses of joint m at deformation x (trial row updated); adds to
-    ``power[j]`` the dashpots' power sigma^2 / c (c = k tau), averaged over the step since the accepted state
-    (exact for the deformation linear in the step, closed form; the loss budget multiplies it by the step).
+    ``power[j]`` (if ``want_power``) the dashpots' power sigma^2 / c (c = k tau), averaged over the step since
+    the accepted state (exact for the deformation linear in the step, closed form; the audit multiplies it by
+    the step).
 
     ``step`` rows per branch: exp(-dt/tau), g = tau (1 - exp(-dt/tau)) / dt, q = tau (1 - exp(-2 dt/tau)) / (2 dt)
     (for dt = 0: 1, 1, 1); ``step[3, 0]`` = 1 / dt (0 for dt = 0). With the rate r = dx / dt and the stress a
@@ -73,9 +76,10 @@ def _branch_force(
             sigma = step[0, i] * sigma0 + branches[1 + j, i] * step[1, i] * dx
             memory[1, m, base + i] = sigma
             total += sigma
-            c = branches[4 + j, i]
-            a = sigma0 - c * rate
-            loss += c * rate * rate + 2.0 * a * rate * step[1, i] + a * a * step[2, i] * branches[7 + j, i]
+            if want_power:
+                c = branches[4 + j, i]
+                a = sigma0 - c * rate
+                loss += c * rate * rate + 2.0 * a * rate * step[1, i] + a * a * step[2, i] * branches[7 + j, i]
     else:
         for i in range(nb):
             sigma = memory[0, m, base + i] + branches[1 + j, i] * dx  # no time to relax: the branch springs
@@ -102,7 +106,7 @@ def _step_factors(branches: np.ndarray, dt: float) -> np.ndarray:
     return step
 
 
-@njit(cache=True)
+@njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _apply(out: np.ndarray, s: np.ndarray, node: int, px: float, py: float, fx: float, fy: float, m: float) -> None:
     """Add force (fx, fy) at world point (px, py) and the moment m to segment node ``node``."""
     out[3 * node] += fx
@@ -123,14 +127,17 @@ def chain_forces(
     clock: np.ndarray,
     t: float,
     power: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
-    """Joint forces of the closed chain ``seg`` (node states ``s`` from ``track_kernel.node_states``) into
-    ``out`` (3 per node); dissipated power (W) added to ``power`` slots 0 (along), 1 (across), 2 (bending)."""
+    """Joint forces of the closed chain ``seg`` (node states ``s`` from ``kernel_base.node_states``) into
+    ``out`` (3 per node); dissipated power (W) added to ``power`` slots 0 (along), 1 (across), 2 (bending), and
+    the non-elastic part of each joint's force (its dampers and branches) into the force log ``log``."""
     k_l, c_l, k_s, c_s, k_b, c_b = params[0], params[1], params[2], params[3], params[4], params[5]
     nb = branches.shape[1]
     first = _advance_clock(clock, memory, t) if nb > 0 else False
     dt = t - clock[0]
     step = _step_factors(branches, dt)
+    want = log[2][S_POWER] != 0
     n = seg.shape[0]
     for m in range(n):
         a, b = seg[m], seg[(m + 1) % n]
@@ -147,18 +154,40 @@ def chain_forces(
         w_m = 0.5 * (wa + wb)
         du, dv = ddx * ex + ddy * ey + w_m * v, -ddx * ey + ddy * ex - w_m * u  # rates in the turning frame
         phi, dphi = s[b, 2] - s[a, 2] + bend_offsets[m], wb - wa
-        f_l, f_s, moment = k_l * u + c_l * du, k_s * v + c_s * dv, k_b * phi + c_b * dphi
         power[P_JOINT_ALONG] += c_l * du * du
         power[P_JOINT_ACROSS] += c_s * dv * dv
         power[P_BENDING] += c_b * dphi * dphi
+        b_l = b_s = b_b = 0.0  # the branches' stresses (x + 0.0 is x: the sums below round as before)
         if nb > 0:
-            f_l += _branch_force(memory, m, 0, u, first, branches, step, power)
-            f_s += _branch_force(memory, m, 1, v, first, branches, step, power)
-            moment += _branch_force(memory, m, 2, phi, first, branches, step, power)
+            b_l = _branch_force(memory, m, 0, u, first, branches, step, power, want)
+            b_s = _branch_force(memory, m, 1, v, first, branches, step, power, want)
+            b_b = _branch_force(memory, m, 2, phi, first, branches, step, power, want)
+        f_l, f_s, moment = k_l * u + c_l * du + b_l, k_s * v + c_s * dv + b_s, k_b * phi + c_b * dphi + b_b
+        if log[2][S_ON] != 0:
+            _log_joint(log, s, a, b, rx, ry, fx, fy, ex, ey, u, v, c_l * du + b_l, c_s * dv + b_s, c_b * dphi + b_b)
         gx, gy = f_l * ex - f_s * ey, f_l * ey + f_s * ex
         frame = -0.5 * (f_l * v - f_s * u)
         _apply(out, s, a, rx, ry, gx, gy, frame + moment)
         _apply(out, s, b, fx, fy, -gx, -gy, frame - moment)
+
+
+@njit(cache=True, inline="always")
+def _log_joint(
+    log: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray, a: int, b: int, rx: float, ry: float,
+    fx: float, fy: float, ex: float, ey: float, u: float, v: float, d_l: float, d_s: float, d_b: float,
+) -> None:  # fmt: skip
+    """Log joint a-b's non-elastic forces d_l (along), d_s (across), d_b (bending moment) as ``chain_forces``
+    applies them: at the rear joint (rx, ry) of a and the front joint (fx, fy) of b, with the frame moments."""
+    _, rec_f, rs = log
+    n = s.shape[0]
+    gx, gy, frame = d_l * ex, d_l * ey, -0.5 * d_l * v
+    log_dense(rec_f, rs, n, P_JOINT_ALONG, s, a, rx, ry, gx, gy, frame)
+    log_dense(rec_f, rs, n, P_JOINT_ALONG, s, b, fx, fy, -gx, -gy, frame)
+    gx, gy, frame = -d_s * ey, d_s * ex, 0.5 * d_s * u
+    log_dense(rec_f, rs, n, P_JOINT_ACROSS, s, a, rx, ry, gx, gy, frame)
+    log_dense(rec_f, rs, n, P_JOINT_ACROSS, s, b, fx, fy, -gx, -gy, frame)
+    log_dense(rec_f, rs, n, P_BENDING, s, a, rx, ry, 0.0, 0.0, d_b)
+    log_dense(rec_f, rs, n, P_BENDING, s, b, fx, fy, 0.0, 0.0, -d_b)
 
 
 def new_memory(n_joints: int, n_branches: int) -> tuple[np.ndarray, np.ndarray]:

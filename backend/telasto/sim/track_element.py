@@ -28,13 +28,14 @@ import numpy as np
 
 from telasto.sim import contacts as ct
 from telasto.sim import sprocket as sprocket_geometry
-from telasto.sim import tooth_kernel as tok
 from telasto.sim import track_kernel as tk
 from telasto.sim.chain import CompiledChain
 from telasto.sim.chain_kernel import new_memory
+from telasto.sim.kernel_base import new_log
 from telasto.sim.rig import ContactParams, Type1Rig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
 
+_track_forces: Any = tk.track_forces  # numba's Dispatcher stub takes no star arguments
 FIXED_SLOTS = ("belt_longitudinal", "belt_shear", "belt_bending")  # tk.P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING
 
 
@@ -79,6 +80,10 @@ class Teeth:
     edge: np.ndarray
     law: np.ndarray
 
+    def kernel_arrays(self) -> tuple[np.ndarray, np.ndarray]:
+        """``track_forces``'s (teeth, tooth) arguments (``tooth_kernel.TOOTH_*``)."""
+        return self.polygons, np.concatenate(([self.node, self.slot], self.edge, self.law)).astype(float)
+
 
 @dataclass
 class TrackElement:
@@ -106,7 +111,12 @@ class TrackElement:
     bend_offsets: np.ndarray = field(init=False)
     idx: np.ndarray = field(init=False)
     out: np.ndarray = field(init=False)
+    tooth_arrays: tuple[np.ndarray, np.ndarray] = field(init=False)
+    # the force log (kernel_base.log_force: rec_i, rec_f, rec_state), switched on by the loss audit
+    log: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False)
     _system: Any = field(init=False, default=None)
+    _head: tuple[Any, ...] = field(init=False, default=())
+    _tail: tuple[Any, ...] = field(init=False, default=())
 
     def bind(self, mbs: Any) -> None:
         """Read the nodes' reference coordinates and ODE2 indices (after ``mbs.Assemble()``)."""
@@ -117,21 +127,23 @@ class TrackElement:
         self.bend_offsets = _bend_offsets(self.ref[self.seg, 2])
         self.power = np.zeros(len(self.power_names))
         self.memory, self.clock = new_memory(len(self.seg), self.branches.shape[1])
+        self.tooth_arrays = tk.no_teeth() if self.teeth is None else self.teeth.kernel_arrays()
+        # the belt's joints in dense rows; records: 4 per contact (up to 3 a segment) and the bearings' 4
+        self.log = new_log(12 * len(self.seg) + 4 * len(self.bearings) + 64, len(self.nodes))
         self._system = mbs.systemData
+        # the kernel's arguments around (q, qt) and t, bound once: a call's 24 attribute reads cost ~1 us
+        self._head = (
+            self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere, self.circles,
+            self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power, self.bearings,
+            self.branches, self.memory, self.clock,
+        )  # fmt: skip
+        self._tail = (*self.tooth_arrays, *self.log)
 
     def forces(self, q: np.ndarray, qt: np.ndarray, t: float = 0.0) -> np.ndarray:
         """Generalized forces (3 per element node) at the system state ``q``, ``qt`` at time ``t`` (s: the
-        hysteretic joints' memory advances when it moves on)."""
-        tk.track_forces(
-            q, qt, self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere,
-            self.circles, self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power,
-            self.bearings, self.branches, self.memory, self.clock, t,
-        )  # fmt: skip
-        if (teeth := self.teeth) is not None:
-            tok.add_tooth_forces(
-                q, qt, self.ref, self.idx, self.out, self.power, teeth.slot, self.seg, teeth.edge, teeth.node,
-                teeth.polygons, teeth.law, self.v_reg,
-            )  # fmt: skip
+        hysteretic joints' memory advances when it moves on). The element's arrays are bound at ``bind``:
+        change them in place, never rebind them."""
+        _track_forces(q, qt, *self._head, t, *self._tail)
         self.calls += 1
         return self.out
 
@@ -145,9 +157,11 @@ class TrackElement:
         """Exudyn's force user function. The system vectors hold the stage state being evaluated (checked for
         VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
         than converting the argument lists."""
-        sd = self._system
-        q_now, qt_now = sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False)
-        return self.forces(q_now, qt_now, t).tolist()
+        sd = self._system  # (``forces`` inlined: a Python frame less per step)
+        _track_forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t,
+                        *self._tail)  # fmt: skip
+        self.calls += 1
+        return self.out.tolist()
 
 
 class _Nodes:
