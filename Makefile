@@ -15,7 +15,6 @@ install: $(BIN)/python
 	$(BIN)/pip install -q -e '.[test]'
 	$(BIN)/python -m telasto.sim.track_kernel  # compile the track and snow kernels into numba's cache once
 	$(BIN)/python -m telasto.sim.vehicle.snow_kernel
-	$(BIN)/python -m telasto.sim.tooth_kernel
 	$(BIN)/python -m telasto.sim.vehicle.loss_kernel
 
 # Only to update the committed uPlot copy (frontend/static/vendor) from npm; installing needs no npm.
