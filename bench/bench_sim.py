@@ -15,11 +15,11 @@ import platform
 from pathlib import Path
 
 from telasto.library.to_rig import thesis_type1_rig
-from telasto.sim import exudyn_module
+from telasto.sim.engine import exudyn_module
 from telasto.sim.model import stable_step_s
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 
 def cpu_model() -> str:

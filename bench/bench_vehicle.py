@@ -25,8 +25,8 @@ from bench_sim import cpu_model
 from telasto.library.to_rig import thesis_type1_rig
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle
+from telasto.sim_contract.settings import SimSettings
 
 
 def _fmt(value: Any, digits: int = 3) -> str:

@@ -15,8 +15,8 @@ from concurrent.futures import ProcessPoolExecutor
 from typing import Any
 
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle
+from telasto.sim_contract.settings import SimSettings
 from telasto.terra import relations
 from telasto.terra.models import TrackCase
 from telasto.terra.performance import track_performance

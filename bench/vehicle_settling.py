@@ -18,10 +18,10 @@ import platform
 import numpy as np
 from bench_sim import cpu_model
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.drive import TORQUE_TOL, default_timing, launch_duration_s
 from telasto.sim.vehicle.recorder import SETTLE_S
 from telasto.sim.vehicle.run import simulate_vehicle
+from telasto.sim_contract.settings import SimSettings
 
 
 def settling_s(t: np.ndarray, torque: np.ndarray, start: float, end: float) -> tuple[float | None, list[float]]:

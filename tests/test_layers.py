@@ -9,6 +9,9 @@ a new violation appears and also when a known one is gone (so the list only shri
 from __future__ import annotations
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -18,14 +21,22 @@ PACKAGES = {"telasto": ROOT / "backend" / "telasto", "telasto_jobs": ROOT / "job
 WEB = ("fastapi", "starlette", "uvicorn")
 DOMAIN = ("telasto.library", "telasto.studies", "telasto.auth", "telasto.terra", "telasto.sim")
 
-# layer (module prefix) -> imports it must not make (module prefixes)
-RULES: dict[str, tuple[str, ...]] = {
+# layer (module prefix) -> imports it must not make (module prefixes); HTTP lives under api/: no domain package
+# imports it (nor a web framework). A layer's own rules come on top of that.
+HTTP = ("telasto.api", "telasto.cli", *WEB)
+OWN: dict[str, tuple[str, ...]] = {
     # the simulation knows nothing of HTTP, the database, the queue, the design library or the viewer
-    "telasto.sim": ("telasto.api", "telasto.db", "telasto_jobs", "telasto.library", "telasto.studies",
-                    "telasto.auth", "telasto.viewer", "telasto.cli", "sqlalchemy", *WEB),  # fmt: skip
-    "telasto.terra": ("telasto.api", "telasto.db", "telasto_jobs", "telasto.viewer", "telasto.cli", *WEB),
-    # HTTP lives under api/: no domain package imports it (nor a web framework)
-    **{layer: ("telasto.api", "telasto.cli", *WEB) for layer in DOMAIN if layer not in ("telasto.sim",)},
+    "telasto.sim": ("telasto.db", "telasto_jobs", "telasto.library", "telasto.studies", "telasto.auth",
+                    "telasto.viewer", "sqlalchemy"),  # fmt: skip
+    # the design library resolves designs into the contract; it never reaches the solver
+    "telasto.library": ("telasto.sim", "exudyn", "numba"),
+    "telasto.terra": ("telasto.db", "telasto_jobs", "telasto.viewer"),
+}
+RULES: dict[str, tuple[str, ...]] = {
+    **{layer: (*HTTP, *OWN.get(layer, ())) for layer in DOMAIN},
+    # the simulation's contract is a leaf: no solver, no kernels, nothing of the simulation core or above
+    "telasto.sim_contract": ("exudyn", "numba", "telasto.sim", "telasto.library", "telasto.db", "telasto_jobs",
+                             "telasto.viewer", "sqlalchemy", *HTTP),  # fmt: skip
     # the queue layer is reached through its interface; it does not reach back into the web app or the CLI
     "telasto_jobs": ("telasto.api", "telasto.cli", "telasto.viewer", "telasto.library", "telasto.sim",
                      "telasto.studies"),  # fmt: skip
@@ -34,7 +45,6 @@ RULES: dict[str, tuple[str, ...]] = {
 
 # (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
 KNOWN: dict[tuple[str, str], str] = {
-    ("telasto.sim.calibrate", "telasto.library"): "the calibration driver belongs beside the library, not in sim",
     ("telasto.library.routes", "telasto.api"): "the generic design-library router moves under api/routers",
     ("telasto.library.routes", "fastapi"): "the generic design-library router moves under api/routers",
     ("telasto.viewer.identity", "telasto.api"): "the identity header names move to a leaf module both import",
@@ -94,6 +104,36 @@ def test_no_new_forbidden_import() -> None:
 def test_known_violations_still_exist_so_the_list_only_shrinks() -> None:
     gone = sorted(set(KNOWN) - violations())
     assert not gone, "fixed, remove from KNOWN: " + ", ".join(f"{m} -> {p}" for m, p in gone)
+
+
+# what a server without the simulation's solver imports (telasto_jobs.interface validates settings with the leaf)
+WITHOUT_SOLVER = ("telasto.sim_contract.rig", "telasto.sim_contract.vehicle_rig", "telasto.sim_contract.settings",
+                  "telasto.sim_contract.results", "telasto.sim_contract.pitch", "telasto.library.service",
+                  "telasto.library.to_rig", "telasto.library.to_vehicle", "telasto_jobs.interface")  # fmt: skip
+
+
+def test_the_contract_and_the_library_load_neither_exudyn_nor_numba() -> None:
+    """In a fresh interpreter (this one has loaded the solver long ago): import them, then list what came along."""
+    script = "import sys\n" + "".join(f"import {m}\n" for m in WITHOUT_SOLVER)
+    script += "print(sorted(m for m in ('exudyn', 'numba', 'telasto.sim') if m in sys.modules))"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.parent) for p in PACKAGES.values())}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.strip() == "[]"
+
+
+def test_the_solver_is_selected_when_a_model_module_loads() -> None:
+    """Building needs ``telasto.sim.engine``: it loads Exudyn, and the fast module unless TELASTO_EXUDYN_FAST=0."""
+    script = "import sys, telasto.sim\nassert 'exudyn' not in sys.modules\nimport telasto.sim.model\n"
+    script += "from telasto.sim.engine import exudyn_module\nprint(exudyn_module())"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.parent) for p in PACKAGES.values())}
+    cpu = Path("/proc/cpuinfo")
+    avx2 = cpu.exists() and "avx2" in cpu.read_text()
+    for fast, expected in (("0", "exudynCPP"), ("1", "exudynCPPfast" if avx2 else "exudynCPP")):
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                              env={**env, "TELASTO_EXUDYN_FAST": fast}, timeout=120)  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        assert done.stdout == expected + "\n"  # Exudyn's announcement of its module is swallowed
 
 
 @pytest.mark.parametrize(

@@ -53,7 +53,9 @@ def settings_hash(settings: dict[str, Any]) -> str:
 def validate_sim_settings(
     settings: dict[str, Any], builder: SettingsBuilder = build_sim_settings, solver_keys: Any = ()
 ) -> None:
-    """Let the simulation's own settings model judge the ranges; its complaint names the field."""
+    """Let the simulation's own settings model judge the ranges; its complaint names the field.
+
+    The model is the contract (``telasto.sim_contract.settings``): a server without the solver judges them too."""
     try:
         builder(settings)
     except ValidationError as exc:
@@ -62,8 +64,6 @@ def validate_sim_settings(
         if first["loc"] and first["loc"][0] in solver_keys:
             field = f"solver.{field}"
         raise JobInputError(field, first["msg"]) from exc
-    except ImportError:  # a server without the simulation package installed; the worker validates again
-        return
 
 
 def _find_reusable(session: Session, assembly_hash: str, settings_digest: str, project_id: int) -> Job | None:

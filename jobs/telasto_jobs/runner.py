@@ -1,6 +1,7 @@
 """What a worker runs: by default ``telasto.sim.run.simulate``; any callable with its signature can stand in.
 
-The protocols below restate the simulation contract (docs/CONTRACTS.md, "sim") as far as the queue needs it.
+The protocols below restate the simulation contract (docs/CONTRACTS.md, "sim") as far as the queue needs it;
+settings and rigs are built with the contract itself (``telasto.sim_contract``: no solver needed).
 """
 
 from __future__ import annotations
@@ -8,6 +9,10 @@ from __future__ import annotations
 import importlib
 from collections.abc import Callable
 from typing import Any, Protocol
+
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 
 class ProgressEventLike(Protocol):
@@ -35,7 +40,6 @@ RigBuilder = Callable[[dict[str, Any]], Any]
 def simulate_runner(rig: Any, settings: Any, on_progress: ProgressCallback) -> Any:
     """The real simulation (imported lazily: Exudyn is only needed where jobs actually run)."""
     from telasto.sim.run import simulate
-    from telasto.sim.vehicle_rig import VehicleRig
 
     if isinstance(rig, VehicleRig):  # type 2/3: the full vehicle (docs/vehicle.md)
         from telasto.sim.vehicle.run import simulate_vehicle
@@ -45,15 +49,10 @@ def simulate_runner(rig: Any, settings: Any, on_progress: ProgressCallback) -> A
 
 
 def build_sim_settings(settings: dict[str, Any]) -> Any:
-    from telasto.sim.settings import SimSettings
-
     return SimSettings(**settings)
 
 
 def build_rig(rig: dict[str, Any]) -> Any:
-    from telasto.sim.rig import Type1Rig
-    from telasto.sim.vehicle_rig import VehicleRig
-
     return VehicleRig.model_validate(rig) if "track_system" in rig else Type1Rig.model_validate(rig)
 
 

@@ -6,11 +6,10 @@ from datetime import datetime
 from typing import Any, Literal
 
 from pydantic import BaseModel, ConfigDict, Field, model_validator
+from telasto.sim_contract.settings import MAX_END_TIME_S, MAX_SPEED_KMH
 
 JobState = Literal["queued", "running", "succeeded", "failed", "diverged", "cancelled"]
 
-MAX_END_TIME_S = 600.0
-MAX_SPEED_KMH = 150.0  # as telasto.sim.settings
 # The thesis evaluates over 6..9 s after the start-up transient; shorter runs use their second half.
 DEFAULT_WINDOW_S = (6.0, 9.0)
 

@@ -45,8 +45,8 @@ def _finite(value: Any) -> Any:
 def _vehicle_job(job_id: int, terrain: str | None) -> dict[str, Any]:
     """A real short vehicle run as the jobs API shows it: public job, events and the results CSV."""
     from telasto.library.to_vehicle import seed_vehicle_rig
-    from telasto.sim.settings import SimSettings
     from telasto.sim.vehicle.run import simulate_vehicle
+    from telasto.sim_contract.settings import SimSettings
     from telasto_jobs.storage import encode_series, parquet_to_csv
 
     rig = seed_vehicle_rig("thesis-sled", terrain=terrain)

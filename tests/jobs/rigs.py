@@ -5,7 +5,7 @@ from __future__ import annotations
 import hashlib
 from typing import Any
 
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 from telasto_jobs.errors import JobNotFoundError
 from telasto_jobs.resolve import ResolvedRun
 

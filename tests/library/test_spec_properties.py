@@ -27,7 +27,7 @@ from telasto.library.canonical import canonical_json, content_hash, spec_to_dict
 from telasto.library.errors import InvalidSpecError
 from telasto.library.seed_files import seed_files
 from telasto.library.specs import parse_spec
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.settings import SimSettings
 from telasto.studies.spec import NAME_PATTERN, StudySpec
 from telasto.studies.spec_text import SpecTextError, parse_model
 

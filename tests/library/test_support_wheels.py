@@ -13,8 +13,8 @@ from telasto.library.seed_files import load_seed_library
 from telasto.library.specs.templates import RearSuspensionTemplate
 from telasto.library.to_rig import rig_from_resolved
 from telasto.library.to_vehicle import vehicle_from_resolved
-from telasto.sim.rig import Type1Rig
 from telasto.sim.wrapper import WrapError, wrap_track
+from telasto.sim_contract.rig import Type1Rig
 from telasto.studies import bridge
 from telasto.studies.spec import GridAxis
 from telasto.studies.variants import Variant, VariantError, expand, validate

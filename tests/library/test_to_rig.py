@@ -8,7 +8,7 @@ import pytest
 from telasto.library.resolve import ResolutionError, resolve_assembly
 from telasto.library.seed_files import load_seed_library
 from telasto.library.to_rig import rig_from_resolved, thesis_type1_rig
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 
 
 @pytest.fixture(scope="module")

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import pytest
 from sim_rigs import thesis_like_rig
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 
 
 @pytest.fixture

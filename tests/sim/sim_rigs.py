@@ -5,7 +5,7 @@ sim tests independent of the library and the database. Side view (x rearward, z 
 
 from __future__ import annotations
 
-from telasto.sim.rig import (
+from telasto.sim_contract.rig import (
     ContactParams,
     Rail,
     SegmentConnection,

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 from sim_rigs import thesis_like_rig
+from telasto.calibrate import TARGET_TORQUE_NM, FitRecord, fit_track_tension, write_calibration
 from telasto.library.seed_files import load_spec_file
-from telasto.sim.calibrate import TARGET_TORQUE_NM, FitRecord, fit_track_tension, write_calibration
 
 
 def test_secant_search_finds_the_tension_of_a_linear_torque_law() -> None:
@@ -30,7 +30,7 @@ def test_a_torque_that_does_not_rise_with_tension_is_refused() -> None:
 
 def test_written_revision_is_a_valid_library_spec_with_its_fit_record(tmp_path: Path) -> None:
     record = FitRecord("subsystems.x.parameters.track_tension_n", 123.4, 12.673, 12.7, 25.0, (6.0, 9.0), 9.0,
-                       "2026-01-01T00:00:00+00:00", "python -m telasto.sim.calibrate", [(1000.0, 49.0)])
+                       "2026-01-01T00:00:00+00:00", "python -m telasto.calibrate", [(1000.0, 49.0)])
     path = write_calibration(record, tmp_path)
     spec = load_spec_file(path)
     assert spec.parameters["track_tension_n"].value == pytest.approx(123.4)
@@ -43,7 +43,7 @@ def test_written_revision_carries_the_tension_span_the_target_uncertainty_allows
     """Slope 0.02 Nm/N and a +-2.1 % target of 12.673 Nm: +-0.267 Nm / 0.02 = +-13.3 N around the fit."""
     trace = [(158.2, 12.82), (151.0, 12.676)]
     record = FitRecord("subsystems.x.parameters.track_tension_n", 151.0, 12.673, 12.676, 25.0, (6.0, 9.0), 9.0,
-                       "2026-01-01T00:00:00+00:00", "python -m telasto.sim.calibrate", trace)
+                       "2026-01-01T00:00:00+00:00", "python -m telasto.calibrate", trace)
     span = load_spec_file(write_calibration(record, tmp_path)).parameters["track_tension_n"].range
     assert span is not None
     half_width = 12.673 * 0.02 / 0.95 / ((12.82 - 12.676) / 7.2)

@@ -4,18 +4,18 @@ from __future__ import annotations
 
 import math
 
-import exudyn as exu
 import numpy as np
 import pytest
 from sim_rigs import thesis_like_rig
 from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim.chain import isotropic_stiffness_n_per_m, operating_tension_n
+from telasto.sim.engine import exu
 from telasto.sim.model import automatic_step_s, build_model, effective_law
 from telasto.sim.refine import refined_rig
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
 from telasto.sim.wrapper import static_stretch_m, wrap_track
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 
 def settings(**kwargs: object) -> SimSettings:

@@ -10,8 +10,9 @@ from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim import contacts as ct
 from telasto.sim import sprocket as sp
 from telasto.sim import tooth_kernel as tok
-from telasto.sim.rig import ToothProfile
 from telasto.sim.wrapper import wrap_track
+from telasto.sim_contract import pitch
+from telasto.sim_contract.rig import ToothProfile
 
 PITCH_M = 0.07264  # thesis sled track pitch (2.86 in)
 TOOTH = ToothProfile(thickness_m=0.0189, height_m=0.02, flank_angle_rad=math.radians(10.0))
@@ -21,22 +22,22 @@ EDGE_R = 0.005
 @pytest.mark.parametrize("teeth", range(6, 13))
 def test_every_chord_spans_one_tooth_angle(teeth: int) -> None:
     """A belt chord of one pitch on the pitch circle spans exactly 2 pi / N (the issue's 46.5 deg vs 45 deg)."""
-    radius = sp.pitch_radius_m(PITCH_M, teeth)
+    radius = pitch.pitch_radius_m(PITCH_M, teeth)
     assert sp.chord_angle_rad(PITCH_M, radius) == pytest.approx(2 * math.pi / teeth, rel=1e-12)
     # and the belt advances N pitches per turn: the effective radius converts its speed
-    assert 2 * math.pi * sp.effective_radius_m(PITCH_M, teeth) == pytest.approx(teeth * PITCH_M, rel=1e-12)
+    assert 2 * math.pi * pitch.effective_radius_m(PITCH_M, teeth) == pytest.approx(teeth * PITCH_M, rel=1e-12)
 
 
 def test_the_thesis_numbers_of_the_reference_readme() -> None:
-    assert sp.pitch_radius_m(PITCH_M, 8) == pytest.approx(0.0949, abs=5e-5)  # "94.9 mm"
-    assert sp.pitch_radius_m(PITCH_M, 9) == pytest.approx(0.1062, abs=5e-5)  # "106.2 mm"
-    assert sp.effective_radius_m(PITCH_M, 8) == pytest.approx(0.0925, abs=5e-5)  # the thesis's "92 mm"
+    assert pitch.pitch_radius_m(PITCH_M, 8) == pytest.approx(0.0949, abs=5e-5)  # "94.9 mm"
+    assert pitch.pitch_radius_m(PITCH_M, 9) == pytest.approx(0.1062, abs=5e-5)  # "106.2 mm"
+    assert pitch.effective_radius_m(PITCH_M, 8) == pytest.approx(0.0925, abs=5e-5)  # the thesis's "92 mm"
     assert math.degrees(sp.chord_angle_rad(PITCH_M, 0.092)) == pytest.approx(46.5, abs=0.05)  # the old mismatch
 
 
 def _edge_gaps(teeth: int) -> list[tuple[float, float]]:
     """Per tooth of an N-gon belt wrapped all round: (gap to the trailing edge, gap to the leading edge)."""
-    radius = sp.pitch_radius_m(PITCH_M, teeth)
+    radius = pitch.pitch_radius_m(PITCH_M, teeth)
     angles = 2 * math.pi * np.arange(teeth) / teeth
     joints = radius * np.column_stack([np.cos(angles), np.sin(angles)])
     mids = 0.5 * (joints + np.roll(joints, -1, axis=0))

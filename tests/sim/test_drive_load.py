@@ -18,9 +18,9 @@ import pytest
 from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim.model import build_model
 from telasto.sim.recorder import Recorder
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulation_settings, solve
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 PULL_N = 3000.0
 RAMP_S = (1.5, 2.5)  # the pull ramps in once the speed step is done (the motor's step ends at 3 s: 1.0 s here)

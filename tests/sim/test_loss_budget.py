@@ -15,9 +15,9 @@ from __future__ import annotations
 import pytest
 from sim_rigs import contact, thesis_like_rig
 from telasto.library.to_rig import thesis_type1_rig
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 from telasto.studies.compare import budget_difference
 
 

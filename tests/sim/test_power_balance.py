@@ -15,16 +15,16 @@ import time
 from dataclasses import dataclass, field
 from typing import Any
 
-import exudyn as exu
 import numpy as np
 import pytest
 from sim_rigs import contact, thesis_like_rig
+from telasto.sim.engine import exu
 from telasto.sim.model import BuiltModel, _bearing_damping, build_model
 from telasto.sim.recorder import Recorder
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import _solver_type, simulation_settings
-from telasto.sim.settings import SimSettings
 from telasto.sim.wrapper import rail_direction
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 WINDOW_S = (1.6, 2.4)
 

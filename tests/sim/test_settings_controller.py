@@ -6,8 +6,8 @@ import pytest
 from pydantic import ValidationError
 from telasto.sim.connection import ConnectionLaw
 from telasto.sim.controller import SpeedController, adams_step, gear_to_sprocket_torque_nm
-from telasto.sim.rig import VelocityController
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import VelocityController
+from telasto.sim_contract.settings import SimSettings
 
 
 @pytest.mark.parametrize(

@@ -5,9 +5,10 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from sim_rigs import contact, thesis_like_rig
-from telasto.sim.rig import Type1Rig
-from telasto.sim.run import ProgressEvent, SimResult, simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim.run import simulate
+from telasto.sim_contract.results import ProgressEvent, SimResult
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 RAMP_END_S = 1.0  # the test rig's controller reaches the target speed along its initial step by then
 

@@ -11,9 +11,9 @@ from telasto.sim import track_kernel as tk
 from telasto.sim.chain import isotropic_joint_stiffness_n_per_m
 from telasto.sim.connection import scaled_law
 from telasto.sim.model import loop_frequency_hz
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 K, D, MU, V_REG = 2.0e5, 300.0, 0.4, 0.1
 HALF, RADIUS = 0.036, 0.01

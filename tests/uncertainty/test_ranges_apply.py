@@ -5,10 +5,10 @@ from __future__ import annotations
 import json
 
 import pytest
+from telasto.calibrate import CALIBRATED_DIR
 from telasto.library.resolve import resolve_assembly
 from telasto.library.seed_files import load_seed_library
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.calibrate import CALIBRATED_DIR
 from telasto.uncertainty.ranges import apply_values, ensemble_dimensions, ranged_values
 
 RAIL = "materials.steel-clip-on-uhmwpe.mu_dynamic"

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 from typing import Any
 
-from telasto.sim.run import SimResult
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle import run
 from telasto.sim.vehicle.model import VehicleModel
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.results import SimResult
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 
 def simulate_keeping_model(rig: VehicleRig, settings: SimSettings) -> tuple[SimResult, VehicleModel]:

@@ -12,9 +12,9 @@ import math
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.belly import belly_cells, belly_forces, leading_distance_m
-from telasto.sim.vehicle_rig import Belly, SoftSoil
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import Belly, SoftSoil
 from telasto.terra import relations
 
 from .capture import simulate_keeping_model

@@ -13,13 +13,12 @@ import math
 from types import SimpleNamespace
 from typing import Any
 
-import exudyn as exu
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 import pytest
-from telasto.sim.rig import ContactParams
+from telasto.sim.engine import eii, exu
 from telasto.sim.vehicle.limits import OneSidedSprings, one_sided_force_n
 from telasto.sim.vehicle.road import NUMPY_OPS, RoadLaw, _segment_function, _wheel_function, profile_height_m
+from telasto.sim_contract.rig import ContactParams
 
 G = 9.81
 ASPHALT = ContactParams(  # the seeded .spf road values (thesis figure 33)

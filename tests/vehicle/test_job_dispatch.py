@@ -5,7 +5,7 @@ from __future__ import annotations
 from typing import Any
 
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.settings import SimSettings
 
 
 def test_a_type2_job_runs_to_a_storable_result() -> None:

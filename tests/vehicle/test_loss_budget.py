@@ -12,8 +12,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle
+from telasto.sim_contract.settings import SimSettings
 
 SETTINGS = SimSettings(speed_kmh=10.0, end_time_s=5.5, window_s=(4.5, 5.5), step_s=5e-5)
 

@@ -9,7 +9,6 @@ import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim.controller import SpeedController
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle import snow_kernel as sk
 from telasto.sim.vehicle.drive import (
     VehicleDrive,
@@ -21,7 +20,8 @@ from telasto.sim.vehicle.drive import (
 from telasto.sim.vehicle.ground import snow_params
 from telasto.sim.vehicle.recorder import SETTLE_S
 from telasto.sim.vehicle.run import simulate_vehicle, total_mass_kg
-from telasto.sim.vehicle_rig import SoftSoil
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import SoftSoil
 
 
 def test_the_seeded_sled_has_aero_ski_friction_and_wet_rails_on_snow_only() -> None:

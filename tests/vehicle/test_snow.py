@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle, total_mass_kg
+from telasto.sim_contract.settings import SimSettings
 from telasto.terra import relations
 from telasto.terra.models import TrackCase
 from telasto.terra.performance import track_performance

@@ -7,8 +7,8 @@ import math
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle
+from telasto.sim_contract.settings import SimSettings
 from telasto.terra import relations
 
 STATIC = SimSettings(speed_kmh=0.0, end_time_s=1.5, window_s=(1.0, 1.5))

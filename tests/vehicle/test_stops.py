@@ -11,8 +11,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 from .capture import simulate_keeping_model
 
@@ -59,7 +59,7 @@ def test_a_loaded_rear_compresses_into_the_bump_stop() -> None:
         }
     )
     result, model = _run(rig)
-    import exudyn as exu
+    from telasto.sim.engine import exu
 
     length = model.mbs.GetObjectOutput(model.stops["r_bump_stop"], exu.OutputVariableType.Distance)
     closure = 0.1 - length

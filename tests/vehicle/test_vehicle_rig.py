@@ -7,7 +7,6 @@ from pathlib import Path
 import numpy as np
 import pytest
 from telasto.library.to_vehicle import road_from_file, seed_vehicle_rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.ground import NoBearingError
 from telasto.sim.vehicle.placement import (
     VehicleStartError,
@@ -16,8 +15,9 @@ from telasto.sim.vehicle.placement import (
     place_on_ground,
 )
 from telasto.sim.vehicle.run import simulate_vehicle
-from telasto.sim.vehicle_rig import VehicleRig
 from telasto.sim.wrapper import wrap_track
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 EXAMPLES = Path(__file__).parents[2] / "backend" / "telasto" / "terra" / "examples"
 SETTINGS = SimSettings(speed_kmh=10.0, end_time_s=0.2, window_s=(0.1, 0.2))

@@ -7,7 +7,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 from viewer_rigs import make_rig, stadium_poses
 
 

@@ -23,9 +23,9 @@ from sqlalchemy import create_engine
 from telasto.api.deps import get_engine
 from telasto.api.routers import pages
 from telasto.config import Settings
-from telasto.sim.rig import Type1Rig
-from telasto.sim.settings import SimSettings
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer import server as viewer_server
 
 HARDPOINTS = {

@@ -14,7 +14,7 @@ import pytest
 from browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
 from fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, served, vehicle_run
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.settings import SimSettings
 from telasto.viewer.wrap import wrap_for_view
 from viewer_rigs import make_rig
 

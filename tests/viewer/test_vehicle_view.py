@@ -14,11 +14,11 @@ import pytest
 import viser
 from browser_tools import free_port
 from telasto.library.to_vehicle import seed_vehicle_rig
-from telasto.sim.run import SimResult
-from telasto.sim.settings import SimSettings
 from telasto.sim.vehicle.run import simulate_vehicle
-from telasto.sim.vehicle_rig import VehicleRig
 from telasto.sim.wrapper import wrap_track
+from telasto.sim_contract.results import SimResult
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer import vehicle_geometry as vg
 from telasto.viewer import vehicle_ground
 from telasto.viewer.runs import RunRecord

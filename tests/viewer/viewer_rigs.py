@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import numpy as np
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 
 CONTACT = {
     "stiffness_n_per_m": 1e6, "exponent": 1.5, "max_damping_ns_per_m": 1e3, "penetration_depth_m": 1e-3,

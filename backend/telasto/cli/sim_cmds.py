@@ -94,7 +94,7 @@ def make_settings(args: argparse.Namespace, speed_kmh: float, rig: Any = None) -
     (``telasto.sim.vehicle.drive.default_timing``)."""
     from pydantic import ValidationError
 
-    from telasto.sim.settings import SimSettings
+    from telasto.sim_contract.settings import SimSettings
 
     end_time = 9.0 if args.end_time is None else args.end_time
     window = window_or_default(args.window, end_time)
@@ -166,7 +166,7 @@ def _vehicle_options(rig: Any, terrain: str | None, towing_n: float, road: str |
     from telasto.library.resolve import ResolutionError
     from telasto.library.seed_files import load_seed_library
     from telasto.library.to_vehicle import road_from_file, vehicle_with_terrain
-    from telasto.sim.vehicle_rig import VehicleRig
+    from telasto.sim_contract.vehicle_rig import VehicleRig
 
     if not isinstance(rig, VehicleRig):
         raise _error("--terrain/--towing-force/--road-file: only for a full-vehicle (type 2/3) assembly")
@@ -236,8 +236,8 @@ def run_one(rig: Any, args: argparse.Namespace, speed: float, sweep: bool) -> di
     from telasto.sim.vehicle.ground import NoBearingError
     from telasto.sim.vehicle.placement import VehicleStartError
     from telasto.sim.vehicle.run import simulate_vehicle
-    from telasto.sim.vehicle_rig import VehicleRig
     from telasto.sim.wrapper import WrapError
+    from telasto.sim_contract.vehicle_rig import VehicleRig
 
     settings = make_settings(args, speed, rig)
     vehicle = isinstance(rig, VehicleRig)

@@ -1,7 +1,7 @@
 """Convert the raw segment-connection table (thesis Table 1, as stored in a track template) to SI values.
 
 The table's numbers have no printed units; the template's ``segment_connection.units`` says how they are read.
-This is the one place that turns them into ``telasto.sim.rig.SegmentConnection`` (N, m, rad, for ONE full
+This is the one place that turns them into ``telasto.sim_contract.rig.SegmentConnection`` (N, m, rad, for ONE full
 connection: the measured half-belt values times ``half_belt_factor``).
 """
 
@@ -12,7 +12,7 @@ from collections.abc import Mapping
 from typing import Any
 
 from telasto.library.specs.templates import ConnectionTable
-from telasto.sim.rig import SegmentConnection
+from telasto.sim_contract.rig import SegmentConnection
 
 FORCE_N = {"kN": 1000.0, "N": 1.0}
 LENGTH_M = {"mm": 1e-3, "m": 1.0}

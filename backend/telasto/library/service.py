@@ -34,8 +34,8 @@ from telasto.library.resolve import (
 )
 from telasto.library.specs import KIND_OF_TYPE, AssemblySpec, Spec, SubsystemSpec, TemplateBase, parse_spec
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.rig import Type1Rig
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 KINDS = tuple(KIND_OF_TYPE.values())
 SEED_USER = "seed"  # telasto.library.seed.SEED_USER (that module imports this one)

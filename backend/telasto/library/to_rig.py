@@ -1,10 +1,10 @@
-"""Resolved assembly -> ``telasto.sim.rig.Type1Rig`` (SI, side-view x-z plane), and the seeded thesis rig.
+"""Resolved assembly -> ``telasto.sim_contract.rig.Type1Rig`` (SI, side-view x-z plane), and the seeded thesis rig.
 
 The 3D template hardpoints (mm, ``telasto.frames``) are projected onto the x-z plane (y dropped). A wheel
 part centred on a left (``hpl_``) hardpoint stands for a left/right pair: one ``Wheel`` with ``count=2``
 and the mass, inertia and bearing torque of both. The support wheels are copies of one part at the hardpoints
 of the template's layout for ``support_wheel_count`` wheels, each named after its hardpoint. The sprocket's
-pitch and effective radii follow from its teeth and the track's pitch (``telasto.sim.sprocket``).
+pitch and effective radii follow from its teeth and the track's pitch (``telasto.sim_contract.pitch``).
 """
 
 from __future__ import annotations
@@ -19,8 +19,8 @@ from telasto.library.resolve import ResolutionError, ResolvedAssembly, ResolvedS
 from telasto.library.seed_files import load_seed_library
 from telasto.library.specs import MaterialSpec
 from telasto.library.specs.templates import RearSuspensionTemplate, TrackTemplate
-from telasto.sim import sprocket as sprocket_geometry
-from telasto.sim.rig import (
+from telasto.sim_contract import pitch
+from telasto.sim_contract.rig import (
     ContactParams,
     Point2,
     Rail,
@@ -135,7 +135,7 @@ def _sprocket(resolved: ResolvedAssembly, sub: ResolvedSubsystem, track: Track) 
     )
     return Sprocket(
         center=_xz_m(sub, "hps_sprocket_loc_single"),
-        pitch_radius_m=sprocket_geometry.pitch_radius_m(track.pitch_m, teeth),
+        pitch_radius_m=pitch.pitch_radius_m(track.pitch_m, teeth),
         teeth=teeth,
         mass_kg=part.mass_kg,
         inertia_kgm2=part.inertia.iyy_kgm2,
@@ -192,7 +192,7 @@ def _controller(motor: ResolvedSubsystem, sprocket: Sprocket, track: Track) -> V
         max_brake_torque_nm=values["max_brake_torque_nm"],
         # thesis 5.9: the effective radius of the track around the sprocket: a meshing belt advances N p per
         # turn, N p / (2 pi) = 92.5 mm for 8 x 72.64 mm, the thesis's "92 mm" (thesis 7), not the pitch radius
-        effective_radius_m=sprocket_geometry.effective_radius_m(track.pitch_m, sprocket.teeth),
+        effective_radius_m=pitch.effective_radius_m(track.pitch_m, sprocket.teeth),
         rev_limiter_rad_s=values["rev_limiter_rad_s"],
         initial_step=True,
         step_start_s=values["step_start_s"],

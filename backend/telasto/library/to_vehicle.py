@@ -1,4 +1,4 @@
-"""Resolved type-2/-3 assembly -> ``telasto.sim.vehicle_rig.VehicleRig`` (SI, side-view x-z plane).
+"""Resolved type-2/-3 assembly -> ``telasto.sim_contract.vehicle_rig.VehicleRig`` (SI, side-view x-z plane).
 
 The 3D template hardpoints (mm, ``telasto.frames``) are projected onto the x-z plane (y dropped); the rear
 linkage parts become planar bodies, its revolute joints and force elements keep their hardpoints. The front
@@ -26,8 +26,8 @@ from telasto.library.seed_files import load_seed_library
 from telasto.library.specs import MaterialSpec
 from telasto.library.to_rig import MM_PER_M, WHEEL_ROLES, contact_params, rig_from_resolved, wheel_positions
 from telasto.library.vehicle_parts import belly, coincide, param, stops, travel_stops, xyz, xz
-from telasto.sim.rig import ContactParams
-from telasto.sim.vehicle_rig import (
+from telasto.sim_contract.rig import ContactParams
+from telasto.sim_contract.vehicle_rig import (
     CHASSIS,
     Aero,
     FrontSuspension,

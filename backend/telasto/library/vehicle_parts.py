@@ -13,8 +13,8 @@ import numpy as np
 
 from telasto.library.resolve import ResolutionError, ResolvedSubsystem
 from telasto.library.to_rig import MM_PER_M
-from telasto.sim.rig import Point2
-from telasto.sim.vehicle_rig import Belly, OneSidedStop
+from telasto.sim_contract.rig import Point2
+from telasto.sim_contract.vehicle_rig import Belly, OneSidedStop
 
 STOP_LEVER_M = 0.1  # a stop between coincident points acts along a line this long (see _closing_direction)
 

@@ -24,13 +24,13 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
 from telasto.sim.connection import ConnectionLaw, make_symbolic_force_law
-from telasto.sim.rig import Type1Rig
-from telasto.sim.settings import SimSettings
+from telasto.sim.engine import eii
 from telasto.sim.wrapper import static_stretch_m
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 
 def linear_matrices(law: ConnectionLaw, tension_n: float) -> tuple[np.ndarray, np.ndarray]:

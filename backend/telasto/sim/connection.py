@@ -15,8 +15,8 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.rig import SegmentConnection
 from telasto.sim.rubber import MaxwellBranches, constant_loss_branches
+from telasto.sim_contract.rig import SegmentConnection
 
 # The MTS tests strained the belt from -1 to 2 mm (thesis 4.1); the polynomial is not trusted outside.
 STRETCH_RANGE_M = (-1.0e-3, 2.0e-3)  # default when the rig gives no valid stretch
@@ -127,8 +127,9 @@ def _symbolic_clamped_poly(esym: Any, coeffs: Sequence[float], bounds: tuple[flo
 
 def make_symbolic_force_law(mbs: Any, law: ConnectionLaw) -> Any:
     """A compiled springForceTorqueUserFunction for ObjectConnectorRigidBodySpringDamper (keep it alive)."""
-    import exudyn
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+    from telasto.sim.engine import exu as exudyn
 
     esym: Any = exudyn.symbolic  # type: ignore[attr-defined]  # compiled module, not in the stubs
 

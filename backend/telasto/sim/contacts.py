@@ -17,11 +17,11 @@ import math
 from dataclasses import dataclass
 from typing import Any
 
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
-from telasto.sim.rig import ContactParams, Type1Rig
+from telasto.sim.engine import eii
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
+from telasto.sim_contract.rig import ContactParams, Type1Rig
 
 MAT_TRACK, MAT_SPROCKET, MAT_WHEEL, MAT_RAIL = 0, 1, 2, 3
 TRACK_SPHERE_STIFFNESS_N_PER_M = 1e10  # in series with each holder's stiffness; holders are corrected for it

@@ -12,7 +12,7 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
-from telasto.sim.rig import VelocityController
+from telasto.sim_contract.rig import VelocityController
 
 
 def adams_step(x: float, x0: float, h0: float, x1: float, h1: float) -> float:

@@ -16,8 +16,6 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-import exudyn as exu
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
 from telasto.sim import contacts as ct
@@ -29,11 +27,12 @@ from telasto.sim.chain import (
     step_stiffnesses,
 )
 from telasto.sim.connection import ConnectionLaw, scaled_law
+from telasto.sim.engine import eii, exu
 from telasto.sim.refine import refined_rig
-from telasto.sim.rig import Type1Rig
-from telasto.sim.settings import SimSettings
 from telasto.sim.track_element import BearingLoss, Holders, TrackElement, add_track_element
 from telasto.sim.wrapper import TrackWrap, WrapError, rail_direction, static_stretch_m, wrap_track
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 BEARING_STIFFNESS_N_PER_M = 5e6  # axle bearings and frame: much stiffer than any contact
 BEARING_DAMPING_RATIO = 0.5

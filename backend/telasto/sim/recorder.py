@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 import time
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
@@ -16,9 +16,7 @@ from telasto.sim.controller import SpeedController
 from telasto.sim.losses import LossAudit, rigid_body_masses
 from telasto.sim.model import BuiltModel
 from telasto.sim.track_element import TrackElement
-
-if TYPE_CHECKING:
-    from telasto.sim.run import ProgressCallback
+from telasto.sim_contract.results import ProgressCallback, ProgressEvent
 
 SERIES_KEYS = (
     "time_s",
@@ -188,8 +186,6 @@ class Recorder(DivergenceWatch):
     def _progress(self, t: float) -> bool:
         if self.on_progress is None:
             return True
-        from telasto.sim.run import ProgressEvent
-
         rows = self.rows[self._event_row :]
         self._event_row = len(self.rows)
         samples = {key: [r[i] for r in rows] for i, key in enumerate(EVENT_KEYS)}

@@ -11,7 +11,7 @@ scaled from the rig's. Only every n-th joint, the belt's pitch joint, meets the 
 
 from __future__ import annotations
 
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 
 
 def refined_rig(rig: Type1Rig, bodies_per_pitch: int) -> Type1Rig:

@@ -9,50 +9,21 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable
-from dataclasses import dataclass, field
-from typing import Any, Literal, cast
+from typing import Any, cast
 
 import numpy as np
 
+from telasto.sim.engine import exu, exudyn_module
 from telasto.sim.model import BuiltModel, build_model, stable_step_s
 from telasto.sim.recorder import Recorder, summarize
-from telasto.sim.rig import Type1Rig
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.results import ProgressCallback, SimResult, Status
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 from telasto.uncertainty.steady import window_steadiness
-
-Status = Literal["succeeded", "diverged", "cancelled"]
-
-
-@dataclass
-class ProgressEvent:
-    sim_time_s: float
-    fraction: float
-    wall_time_s: float
-    samples: dict[str, list[float]]
-    poses: dict[str, list[Any]]
-
-
-@dataclass
-class SimResult:
-    status: Status
-    summary: dict[str, Any]
-    series: dict[str, np.ndarray]
-    pose_times_s: np.ndarray
-    poses: np.ndarray
-    holder_names: list[str] = field(default_factory=list)
-    # full vehicle only (type 1: empty): poses (M, B, 3) of the named bodies at pose_times_s
-    body_names: list[str] = field(default_factory=list)
-    body_poses: np.ndarray = field(default_factory=lambda: np.zeros((0, 0, 3)))
-
-
-ProgressCallback = Callable[[ProgressEvent], "bool | None"]
 
 
 def simulation_settings(built: BuiltModel) -> Any:
     """Exudyn solver settings: explicit, fixed step, no files, sensors stored internally."""
-    import exudyn as exu
-
     s = built.settings
     ss = exu.SimulationSettings()
     ti = ss.timeIntegration
@@ -72,8 +43,6 @@ def per_body_mass_inverse(mbs: Any) -> bool:
     """Invert the mass matrix body by body (about twice as fast as the global solve), except where the loaded
     Exudyn module refuses it: the checked ``exudynCPP`` refuses it for the massless ``ObjectGenericODE2`` of the
     compiled track element, which only adds forces (the unchecked ``exudynCPPfast`` skips it; results equal)."""
-    from telasto.sim import exudyn_module
-
     if exudyn_module() == "exudynCPPfast":
         return True
     return not any(
@@ -82,8 +51,6 @@ def per_body_mass_inverse(mbs: Any) -> bool:
 
 
 def _solver_type(name: str) -> Any:
-    import exudyn as exu
-
     return {"VelocityVerlet": exu.DynamicSolverType.VelocityVerlet, "RK44": exu.DynamicSolverType.RK44}[name]
 
 
@@ -93,7 +60,6 @@ def solve(mbs: Any, simulation: Any, integrator: str) -> str | None:
     While it runs, numpy's BLAS is held to one thread: the pre-step's small numpy calls otherwise wake
     OpenBLAS workers that spin on the other core (perf, a 2 s road run: 3.7 % of the samples in
     ``blas_thread_server``, 1.7 % with this, the rest outside the solve). Stdout stays clean for the CLI."""
-    import exudyn as exu
     from threadpoolctl import threadpool_limits
 
     exu.config.printToConsole = False

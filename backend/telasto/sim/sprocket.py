@@ -16,20 +16,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from telasto.sim.rig import ToothProfile, Type1Rig
 from telasto.sim.tooth_kernel import polygon_gap
+from telasto.sim_contract.rig import ToothProfile, Type1Rig
 
 ROOT_DEPTH_FACTOR = 2.0  # the flanks start this many edge radii below the chord: deeper than any edge reaches
-
-
-def pitch_radius_m(pitch_m: float, teeth: int) -> float:
-    """Radius of the circle through the joints of a belt of ``pitch_m`` wrapped on ``teeth`` teeth (m)."""
-    return pitch_m / (2.0 * math.sin(math.pi / teeth))
-
-
-def effective_radius_m(pitch_m: float, teeth: int) -> float:
-    """Track speed / sprocket angular speed of a meshing belt: N p / (2 pi) (m)."""
-    return teeth * pitch_m / (2.0 * math.pi)
 
 
 def chord_angle_rad(pitch_m: float, radius_m: float) -> float:

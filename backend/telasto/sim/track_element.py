@@ -23,7 +23,6 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
 from telasto.sim import contacts as ct
@@ -32,8 +31,9 @@ from telasto.sim import tooth_kernel as tok
 from telasto.sim import track_kernel as tk
 from telasto.sim.chain import CompiledChain
 from telasto.sim.chain_kernel import new_memory
-from telasto.sim.rig import ContactParams, Type1Rig
+from telasto.sim.engine import eii
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
+from telasto.sim_contract.rig import ContactParams, Type1Rig
 
 FIXED_SLOTS = ("belt_longitudinal", "belt_shear", "belt_bending")  # tk.P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING
 

@@ -17,7 +17,6 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from telasto.sim.rig import Type1Rig
 from telasto.sim.wrap_path import (
     Holder,
     PathPiece,
@@ -27,6 +26,7 @@ from telasto.sim.wrap_path import (
     place_joints,
     segment_poses_from_joints,
 )
+from telasto.sim_contract.rig import Type1Rig
 
 __all__ = [
     "Holder",

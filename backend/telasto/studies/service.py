@@ -139,8 +139,8 @@ def _check_wrap(rig_data: dict[str, Any]) -> None:
     A full-vehicle rig (type 2/3) wraps its track system, as the worker does."""
     from telasto_jobs.runner import build_rig
 
-    from telasto.sim.vehicle_rig import VehicleRig
     from telasto.sim.wrapper import wrap_track
+    from telasto.sim_contract.vehicle_rig import VehicleRig
 
     rig = build_rig(rig_data)
     try:

@@ -2,7 +2,7 @@
 to a measured point, run at every speed; bands and sensitivities per speed (docs/uncertainty.md).
 
 The calibration constraint keeps the band honest: every sample is a model that still reproduces the
-measurement (its static track tension re-fitted by ``telasto.sim.calibrate.fit_track_tension``), so the band
+measurement (its static track tension re-fitted by ``telasto.calibrate.fit_track_tension``), so the band
 shows what the measurement leaves open, not what it already rules out.
 """
 
@@ -16,12 +16,12 @@ from typing import Any
 
 import numpy as np
 
+from telasto.calibrate import fit_track_tension, with_track_tension
 from telasto.library.resolve import ResolvedAssembly, SpecSource
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.calibrate import fit_track_tension, with_track_tension
-from telasto.sim.rig import Type1Rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 from telasto.uncertainty.ranges import apply_values, ensemble_dimensions
 from telasto.uncertainty.sampling import Dimension, latin_hypercube
 from telasto.uncertainty.steady import window_steadiness

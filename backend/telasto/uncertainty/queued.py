@@ -23,6 +23,7 @@ from telasto_jobs.resolve import ResolvedRun
 from telasto_jobs.schemas import JobCreate
 
 from telasto.auth.access import READ, RUN, scope_of
+from telasto.calibrate import MIN_TENSION_N, with_track_tension
 from telasto.db.models_jobs import FINAL_STATES, Job
 from telasto.db.models_uncertainty import Ensemble
 from telasto.library.canonical import combined_hash
@@ -30,8 +31,7 @@ from telasto.library.resolve import ResolutionError, resolve_assembly
 from telasto.library.service import DatabaseSource
 from telasto.library.specs.common import ValueRange
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.calibrate import MIN_TENSION_N, with_track_tension
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 from telasto.uncertainty.predict import Calibration, RunPlan, SampleOutcome, build_tasks
 from telasto.uncertainty.ranges import apply_values
 from telasto.uncertainty.report import ensemble_report

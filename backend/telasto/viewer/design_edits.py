@@ -14,8 +14,8 @@ from dataclasses import dataclass
 from typing import Any, Literal
 
 from telasto.frames import MM
-from telasto.sim import sprocket as sprocket_geometry
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract import pitch
+from telasto.sim_contract.rig import Type1Rig
 
 EDIT_NOTE = "changed interactively in the 3D view"
 
@@ -118,7 +118,7 @@ def preview_rig(rig: Type1Rig, template_kind: str, edit: Editable, value: Any) -
     number = float(value)
     if template_kind == "drive_sprocket" and edit.name == "teeth":  # the pitch radius follows from the teeth
         teeth = int(round(number))
-        radius = sprocket_geometry.pitch_radius_m(rig.track.pitch_m, teeth)
+        radius = pitch.pitch_radius_m(rig.track.pitch_m, teeth)
         return _with(rig, sprocket=_with(rig.sprocket, teeth=teeth, pitch_radius_m=radius))
     if edit.name in WHEEL_RADIUS_ROLES:
         roles = WHEEL_RADIUS_ROLES[edit.name]

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from telasto.sim.rig import Point2, Type1Rig
+from telasto.sim_contract.rig import Point2, Type1Rig
 
 FloatArray = NDArray[np.float64]
 IntArray = NDArray[np.int32]

@@ -14,7 +14,7 @@ from typing import Any
 import numpy as np
 import viser
 
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 from telasto.viewer import geometry
 from telasto.viewer.hardpoints import ArmLink
 

@@ -12,8 +12,8 @@ from typing import Any, Literal
 
 import viser
 
-from telasto.sim.rig import Type1Rig
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer.design_panel import DesignPanel
 from telasto.viewer.hardpoints import ArmLink, arm_links, find_hardpoints_mm
 from telasto.viewer.run_panel import RunPanel

@@ -16,8 +16,8 @@ import httpx
 
 from telasto.config import Settings
 from telasto.db.models_auth import DEFAULT_PROJECT_ID
-from telasto.sim.rig import Type1Rig
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer.identity import ClientIdentity
 
 

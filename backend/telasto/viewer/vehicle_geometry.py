@@ -14,8 +14,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from telasto.sim.vehicle_rig import CHASSIS, VehicleRig
 from telasto.sim.wrapper import TrackWrap
+from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 from telasto.viewer import geometry
 from telasto.viewer.geometry import FloatArray, Mesh
 

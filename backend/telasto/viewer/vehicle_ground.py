@@ -13,8 +13,8 @@ from typing import Any
 import numpy as np
 
 from telasto.sim.vehicle.placement import ground_height_m, place_on_ground
-from telasto.sim.vehicle_rig import HardRoad, VehicleRig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
+from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
 from telasto.viewer import geometry
 from telasto.viewer import vehicle_geometry as vg
 from telasto.viewer.geometry import FloatArray, Mesh

@@ -16,8 +16,8 @@ from typing import Any
 import numpy as np
 import viser
 
-from telasto.sim.vehicle_rig import CHASSIS, VehicleRig
 from telasto.sim.wrapper import TrackWrap
+from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 from telasto.viewer import geometry
 from telasto.viewer import vehicle_ground as ground
 from telasto.viewer import vehicle_parts as parts

@@ -6,7 +6,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from telasto.sim.rig import Type1Rig
+from telasto.sim_contract.rig import Type1Rig
 
 
 @dataclass(frozen=True)

@@ -7,8 +7,8 @@ from telasto.api.schemas_common import RevisionQuery
 from telasto.api.schemas_errors import ITEM
 from telasto.library import service
 from telasto.library.routes import design_router
-from telasto.sim.rig import Type1Rig
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 router = design_router("assemblies")
 

@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.vehicle_rig import Belly, VehicleRig
+from telasto.sim_contract.vehicle_rig import Belly, VehicleRig
 from telasto.terra import relations
 from telasto.terra.models import SoilParameters
 
@@ -88,7 +88,7 @@ class BellyContact:
     """The belly cells on the chassis and the force + moment load that carries their snow forces."""
 
     def __init__(self, mbs: Any, rig: VehicleRig, chassis_marker: Any) -> None:
-        import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+        from telasto.sim.engine import eii
 
         assert rig.belly is not None
         self.belly = rig.belly

@@ -17,8 +17,8 @@ from typing import Any
 import numpy as np
 
 from telasto.sim import contacts as ct
-from telasto.sim.vehicle_rig import VehicleRig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 SEARCH_CELL_M = 0.12  # search-tree cell along the driving direction
 

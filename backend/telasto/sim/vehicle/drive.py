@@ -18,8 +18,8 @@ from dataclasses import dataclass
 from typing import Any
 
 from telasto.sim.controller import SpeedController, adams_step
-from telasto.sim.settings import SimSettings
-from telasto.sim.vehicle_rig import Launch, VehicleRig
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import Launch, VehicleRig
 
 STEP_PEAK_OVER_MEAN = 1.5  # the Adams STEP cubic's steepest slope is 1.5x its mean slope
 DIFF_S = 1e-3  # central difference of a user speed schedule for the feed-forward

@@ -26,7 +26,7 @@ import numpy as np
 
 from telasto.sim.vehicle import snow_kernel as sk
 from telasto.sim.vehicle.belly import BellyContact
-from telasto.sim.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
+from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 from telasto.terra import grousers, relations
 
 if TYPE_CHECKING:
@@ -103,7 +103,7 @@ class SnowGround:
     ) -> None:
         """``element``: the compiled track element, which then carries the segment loads (else one Exudyn
         load per segment at its outer point, ``bottoms``)."""
-        import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+        from telasto.sim.engine import eii
 
         assert isinstance(rig.terrain, SoftSoil)
         self.rig, self.snow, self.soil = rig, rig.terrain, rig.terrain.soil

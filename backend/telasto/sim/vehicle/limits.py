@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any, Literal
 
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+from telasto.sim.engine import eii
 
 Sense = Literal["tension", "compression"]
 
@@ -64,8 +64,9 @@ class OneSidedSprings:
 
 def _compile(mbs: Any, sense: Sense) -> Any:
     """The compiled springForceUserFunction of one sense; k and d come from each connector's own fields."""
-    import exudyn
     from exudyn.advancedUtilities import CreateSymbolicUserFunction
+
+    from telasto.sim.engine import exu as exudyn
 
     esym: Any = exudyn.symbolic  # type: ignore[attr-defined]  # compiled module, not in the stubs
 

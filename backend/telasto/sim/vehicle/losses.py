@@ -31,8 +31,8 @@ from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle import snow_kernel as sk
 from telasto.sim.vehicle.audit_rows import AuditRows, build_rows, kinetic_and_gravity_j, road_powers, update_loads
 from telasto.sim.vehicle.road import RoadGround
-from telasto.sim.vehicle_rig import CHASSIS, VehicleRig
 from telasto.sim.wrapper import TrackWrap, rail_direction
+from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 
 ROAD_EVERY = 4  # road powers are evaluated in numpy every 4 steps (~2.4 kHz) inside the window
 

@@ -17,11 +17,10 @@ import math
 from dataclasses import dataclass, field, replace
 from typing import Any
 
-import exudyn as exu
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
 from telasto.sim.chain import compiled_chain_params
+from telasto.sim.engine import eii, exu
 from telasto.sim.model import (
     BEARING_FRICTION_ZONE_RAD_S,
     BEARING_STIFFNESS_N_PER_M,
@@ -34,7 +33,6 @@ from telasto.sim.model import (
     stable_step_s,
     tooth_phase,
 )
-from telasto.sim.settings import SimSettings
 from telasto.sim.track_element import Holders, TrackElement, add_track_element
 from telasto.sim.vehicle.contacts import add_vehicle_contact
 from telasto.sim.vehicle.ground import SnowGround
@@ -42,8 +40,9 @@ from telasto.sim.vehicle.limits import OneSidedSprings
 from telasto.sim.vehicle.losses import vehicle_bearings
 from telasto.sim.vehicle.placement import Placement, place_on_ground
 from telasto.sim.vehicle.road import RoadGround
-from telasto.sim.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 from telasto.sim.wrapper import TrackWrap, rail_direction, wrap_track
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
 JOINT_STIFFNESS_N_PER_M = BEARING_STIFFNESS_N_PER_M  # revolute joints as stiff as the axle bearings
 TRAVEL_MARGIN_M = 10.0  # road and search box reach this far beyond the distance the run can cover

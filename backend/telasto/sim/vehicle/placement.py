@@ -12,8 +12,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from telasto.sim.vehicle_rig import HardRoad, VehicleRig
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
+from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
 
 PITCH_BRACKET_RAD = 0.35  # +-20 deg: a vehicle needing more to rest on both ends is refused
 RESTING_TOLERANCE_M = 5e-4  # a gap above this between the lowest point and the ground is "not resting"

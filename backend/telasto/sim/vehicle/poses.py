@@ -10,11 +10,11 @@ from __future__ import annotations
 
 from typing import Any
 
-import exudyn as exu
 import numpy as np
 
+from telasto.sim.engine import exu
 from telasto.sim.vehicle.model import VehicleModel
-from telasto.sim.vehicle_rig import CHASSIS
+from telasto.sim_contract.vehicle_rig import CHASSIS
 
 
 def body_names(model: VehicleModel) -> list[str]:

@@ -10,16 +10,16 @@ from __future__ import annotations
 import math
 from typing import Any
 
-import exudyn as exu
 import numpy as np
 
+from telasto.sim.engine import exu
 from telasto.sim.recorder import DivergenceWatch
 from telasto.sim.track_element import TrackElement
 from telasto.sim.vehicle.drive import VehicleDrive
 from telasto.sim.vehicle.losses import VehicleAudit
 from telasto.sim.vehicle.model import VehicleModel
 from telasto.sim.vehicle.poses import PoseLog
-from telasto.sim.vehicle_rig import CHASSIS
+from telasto.sim_contract.vehicle_rig import CHASSIS
 
 SETTLE_S = 0.5  # static settle under gravity, sprocket held, before the speed ramp starts
 MAX_PITCH_DEG = 45.0

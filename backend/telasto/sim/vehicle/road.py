@@ -19,11 +19,11 @@ from dataclasses import dataclass
 from types import SimpleNamespace
 from typing import TYPE_CHECKING, Any
 
-import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
 import numpy as np
 
-from telasto.sim.rig import ContactParams
-from telasto.sim.vehicle_rig import HardRoad, VehicleRig
+from telasto.sim.engine import eii
+from telasto.sim_contract.rig import ContactParams
+from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
 
 if TYPE_CHECKING:
     from telasto.sim.vehicle.model import VehicleModel
@@ -202,7 +202,7 @@ class RoadGround:
 
 def _esym() -> Any:
     """The ``ops`` of the compiled law: Exudyn's symbolic functions (``where`` is its short-cut IfThenElse)."""
-    import exudyn
+    from telasto.sim.engine import exu as exudyn
 
     esym: Any = exudyn.symbolic  # type: ignore[attr-defined]  # compiled module, not in the stubs
     return SimpleNamespace(

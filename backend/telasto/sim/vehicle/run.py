@@ -14,13 +14,14 @@ from typing import Any, cast
 import numpy as np
 
 from telasto.sim.recorder import subwindow_means, window_stats
-from telasto.sim.run import ProgressCallback, SimResult, Status, simulation_settings, solve
-from telasto.sim.settings import SimSettings
+from telasto.sim.run import simulation_settings, solve
 from telasto.sim.vehicle.drive import steady_state_check
 from telasto.sim.vehicle.ground import check_bearing
 from telasto.sim.vehicle.model import VehicleModel, build_vehicle, vehicle_step_s
 from telasto.sim.vehicle.recorder import SETTLE_S, VehicleRecorder
-from telasto.sim.vehicle_rig import SoftSoil, VehicleRig
+from telasto.sim_contract.results import ProgressCallback, ProgressEvent, SimResult, Status
+from telasto.sim_contract.settings import SimSettings
+from telasto.sim_contract.vehicle_rig import SoftSoil, VehicleRig
 from telasto.terra import relations
 
 
@@ -91,8 +92,6 @@ class _Progress:
     def tick(self, t: float, recorder: VehicleRecorder) -> bool:
         if self.callback is None or t + 1e-12 < self.next_t:
             return True
-        from telasto.sim.run import ProgressEvent
-
         self.next_t += self.settings.progress_interval_s
         rows = recorder.rows[self.row :]
         self.row = len(recorder.rows)

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 MAX_SPEED_KMH = 150.0
+MAX_END_TIME_S = 600.0
 
 
 class SimSettings(BaseModel):
@@ -18,7 +19,7 @@ class SimSettings(BaseModel):
     speed_schedule: tuple[tuple[float, float], ...] | None = Field(
         default=None, description="(time_s, speed_kmh) points, linearly interpolated, held after the last one"
     )
-    end_time_s: float = Field(default=9.0, gt=0, le=600)
+    end_time_s: float = Field(default=9.0, gt=0, le=MAX_END_TIME_S)
     window_s: tuple[float, float] = (6.0, 9.0)
     integrator: Literal["VelocityVerlet", "RK44"] = "VelocityVerlet"
     step_s: float | None = Field(default=None, ge=1e-6, le=1e-3, description="None: chosen from the rig")

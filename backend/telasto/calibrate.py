@@ -7,7 +7,9 @@ is an order-of-magnitude estimate. Friction and impact losses scale with it, so 
 the rail clip friction alone cannot reach the measured torque (without any rail friction the model still needs
 3.4x the measured torque, see docs/validation.md). Nothing else is tuned; other speeds are predictions.
 
-Run: ``python -m telasto.sim.calibrate [--end-time 9] [--out DIR]``.
+It lives beside the library, not in ``telasto.sim``: it resolves the seeded sled through the library and drives
+the solver with it (the simulation never imports the library). Run: ``python -m telasto.calibrate [--end-time 9]
+[--out DIR]``.
 """
 
 from __future__ import annotations
@@ -22,9 +24,10 @@ from pathlib import Path
 
 import yaml
 
-from telasto.sim.rig import Type1Rig
+from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim.run import simulate
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 TARGET_TORQUE_NM = 12.673  # thesis 7.5.1: measured, type 1, 25 km/h (sprocket torque by eq. 23)
 TARGET_SPEED_KMH = 25.0
@@ -34,8 +37,8 @@ TARGET_WINDOW_S = (6.0, 9.0)
 TARGET_RELATIVE_UNCERTAINTY = 0.02 / 0.95
 PARAMETER = "subsystems.thesis-sled-rear-suspension.parameters.track_tension_n"
 MIN_TENSION_N = 5.0
-CALIBRATED_DIR = Path(__file__).resolve().parents[1] / "library" / "seed" / "calibrated"
-SEED_SUBSYSTEMS = Path(__file__).resolve().parents[1] / "library" / "seed" / "subsystems"
+CALIBRATED_DIR = Path(__file__).resolve().parent / "library" / "seed" / "calibrated"
+SEED_SUBSYSTEMS = Path(__file__).resolve().parent / "library" / "seed" / "subsystems"
 
 
 @dataclass
@@ -165,7 +168,7 @@ def write_calibration(record: FitRecord, out_dir: Path) -> Path:
     out_dir.mkdir(parents=True, exist_ok=True)
     spec_path = out_dir / "thesis-sled-rear-suspension.yaml"
     record_yaml = yaml.safe_dump(record_dict(record), sort_keys=False)
-    header = "# Calibrated revision (telasto.sim.calibrate): fitted to the ONE measured type-1 point.\n"
+    header = "# Calibrated revision (telasto.calibrate): fitted to the ONE measured type-1 point.\n"
     header += "# Fit record:\n"
     header += "".join(f"#   {line}\n" for line in record_yaml.splitlines())
     spec_path.write_text(header + yaml.safe_dump(calibrated_subsystem_spec(record, base), sort_keys=False))
@@ -174,15 +177,13 @@ def write_calibration(record: FitRecord, out_dir: Path) -> Path:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = argparse.ArgumentParser(prog="python -m telasto.sim.calibrate", description=__doc__)
+    parser = argparse.ArgumentParser(prog="python -m telasto.calibrate", description=__doc__)
     parser.add_argument("--end-time", type=float, default=9.0)
     parser.add_argument("--out", type=Path, default=CALIBRATED_DIR)
     parser.add_argument(
         "--start", default=None, help="two starting tensions A,B in N (default: the rig's, half)"
     )
     args = parser.parse_args(argv)
-    from telasto.library.to_rig import thesis_type1_rig
-
     rig = thesis_type1_rig()
     window = TARGET_WINDOW_S if args.end_time >= 9.0 else (args.end_time * 2 / 3, args.end_time)
     start = tuple(float(v) for v in args.start.split(",")) if args.start else None
@@ -196,7 +197,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         window_s=window,
         end_time_s=args.end_time,
         date=dt.datetime.now(dt.UTC).isoformat(timespec="seconds"),
-        command="python -m telasto.sim.calibrate " + " ".join(argv or sys.argv[1:]),
+        command="python -m telasto.calibrate " + " ".join(argv or sys.argv[1:]),
         evaluations=trace,
     )
     path = write_calibration(record, args.out)
