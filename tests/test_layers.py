@@ -45,10 +45,6 @@ RULES: dict[str, tuple[str, ...]] = {
 
 # (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
 KNOWN: dict[tuple[str, str], str] = {
-    ("telasto.library.routes", "telasto.api"): "the generic design-library router moves under api/routers",
-    ("telasto.library.routes", "fastapi"): "the generic design-library router moves under api/routers",
-    ("telasto.viewer.identity", "telasto.api"): "the identity header names move to a leaf module both import",
-    ("telasto.viewer.source", "telasto.db"): "the default project id moves to a leaf module (auth constants)",
     ("telasto_jobs.__main__", "telasto.cli"): "python -m telasto_jobs delegates to `telasto worker`: keep or drop",
     ("telasto_jobs.resolve", "telasto.library"): "the assembly resolver is injected by telasto, as the runner",
     ("telasto_jobs.runner", "telasto.sim"): "the simulation runner is injected by telasto (issue 19, item 4)",

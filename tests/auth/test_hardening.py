@@ -10,8 +10,9 @@ import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
 from telasto.api.app import create_app
-from telasto.api.deps import SESSION_COOKIE, get_engine
+from telasto.api.deps import get_engine
 from telasto.auth import service
+from telasto.auth.constants import SESSION_COOKIE
 from telasto.cli import main as cli_main
 from telasto.config import get_settings
 

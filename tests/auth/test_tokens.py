@@ -9,8 +9,9 @@ import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
 from telasto.api.app import create_app
-from telasto.api.deps import SESSION_COOKIE, get_engine
+from telasto.api.deps import get_engine
 from telasto.auth import service
+from telasto.auth.constants import SESSION_COOKIE
 from telasto.cli import main as cli_main
 from telasto.db.models_auth import ApiToken
 

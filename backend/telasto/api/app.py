@@ -15,18 +15,15 @@ from telasto.api.error_answers import install_error_answers
 from telasto.api.limits import install_limits
 from telasto.api.openapi_truth import refuse_unknown_query
 from telasto.api.routers import (
-    assemblies,
     auth,
     ensembles,
     health,
     jobs,
-    materials,
+    library,
     pages,
     projects,
     studies,
     study_examples,
-    subsystems,
-    templates,
     terra,
 )
 from telasto.api.schemas_errors import AUTHENTICATED, COMMON
@@ -36,10 +33,10 @@ from telasto.config import Settings, get_settings
 # Team mode: every API router needs a principal (401 without); health and the log-in do not; the pages
 # redirect to /login by themselves and serve their static assets to anyone (the log-in page needs them).
 PUBLIC_ROUTERS = (health.router, auth.public_router, pages.router)
-API_ROUTERS = tuple(
-    module.router
-    for module in (auth, projects, templates, subsystems, assemblies, materials, terra, jobs, study_examples, studies)
-) + (ensembles.router,)
+API_ROUTERS = (
+    auth.router, projects.router, *library.ROUTERS, terra.router, jobs.router, study_examples.router, studies.router,
+    ensembles.router,
+)
 
 
 def _prepare_database(settings: Settings) -> None:

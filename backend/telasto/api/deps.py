@@ -29,12 +29,10 @@ from starlette.requests import HTTPConnection
 
 from telasto.auth import service as auth_service
 from telasto.auth.access import LOCAL_USER, Principal, bind_scope, local_principal
+from telasto.auth.constants import BEARER, SESSION_COOKIE, USER_HEADER
 from telasto.config import Settings, get_settings
 from telasto.db.session import make_engine, session_factory
 
-USER_HEADER = "X-Telasto-User"
-SESSION_COOKIE = "telasto_session"
-BEARER = "bearer "
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 COMPUTE_ONLY_POSTS = frozenset({"/api/studies/check", "/api/validation"})  # answer a computation, store nothing
 

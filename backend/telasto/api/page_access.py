@@ -14,9 +14,10 @@ from sqlalchemy import Engine
 from sqlalchemy.exc import SQLAlchemyError
 from starlette.requests import HTTPConnection
 
-from telasto.api.deps import USER_HEADER, EngineDep, SettingsDep, resolve_principal
+from telasto.api.deps import EngineDep, SettingsDep, resolve_principal
 from telasto.auth import service as auth_service
 from telasto.auth.access import Principal, bind_scope
+from telasto.auth.constants import USER_HEADER
 from telasto.db.session import session_factory
 
 Kind = Literal["job", "study", "assembly", "ensemble"]

@@ -21,8 +21,8 @@ from urllib.parse import urlsplit
 from fastapi import FastAPI
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from telasto.api.deps import BEARER, SESSION_COOKIE
 from telasto.api.documents import install_document_refusals
+from telasto.auth.constants import BEARER, SESSION_COOKIE
 from telasto.config import Settings
 from telasto.errors import problem
 

@@ -13,7 +13,7 @@ from dataclasses import dataclass, field
 
 from sqlalchemy.orm import Session
 
-from telasto.db.models_auth import BUILTIN_PROJECT_ID, DEFAULT_PROJECT, DEFAULT_PROJECT_ID
+from telasto.auth.constants import BUILTIN_PROJECT_ID, DEFAULT_PROJECT, DEFAULT_PROJECT_ID
 
 ROLES = ("owner", "member", "viewer")
 READ, WRITE, RUN, MANAGE = "read", "write", "run", "manage"

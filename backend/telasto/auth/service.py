@@ -16,17 +16,9 @@ from sqlalchemy.orm import Session
 
 from telasto.auth import audit
 from telasto.auth.access import MANAGE, READ, ROLES, Principal, Scope, allowed
+from telasto.auth.constants import BUILTIN_PROJECT, BUILTIN_PROJECT_ID, DEFAULT_PROJECT, DEFAULT_PROJECT_ID
 from telasto.auth.credentials import hash_password, new_token, token_hash, verify_password
-from telasto.db.models_auth import (
-    BUILTIN_PROJECT,
-    BUILTIN_PROJECT_ID,
-    DEFAULT_PROJECT,
-    DEFAULT_PROJECT_ID,
-    ApiToken,
-    Project,
-    ProjectMember,
-    User,
-)
+from telasto.db.models_auth import ApiToken, Project, ProjectMember, User
 from telasto.errors import DomainError, problem, status_type
 
 TOKEN_SCOPES = ("full", "read")

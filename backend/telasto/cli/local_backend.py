@@ -142,9 +142,9 @@ class LocalBackend:
         execute_job(job_id, self.sessions())
 
     def list_specs(self, kind: str, q: str | None, template: str | None, project: str | None) -> dict[str, Any]:
+        from telasto.api.routers.library import public
         from telasto.api.schemas_library import SpecPage
         from telasto.library import service
-        from telasto.library.routes import public
 
         with library_session(project) as session, _service_errors():
             page = service.list_latest(session, kind, 500, 0, q, template)

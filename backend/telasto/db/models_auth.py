@@ -15,11 +15,6 @@ from sqlalchemy.orm import Mapped, mapped_column
 from telasto.db.base import Base
 from telasto.db.models_jobs import UtcDateTime
 
-BUILTIN_PROJECT_ID = 1
-DEFAULT_PROJECT_ID = 2
-BUILTIN_PROJECT = "builtin"
-DEFAULT_PROJECT = "default"
-
 
 class User(Base):
     __tablename__ = "users"

@@ -14,8 +14,8 @@ from typing import Any
 from sqlalchemy import JSON, DateTime, ForeignKey, Integer, String, UniqueConstraint
 from sqlalchemy.orm import Mapped, mapped_column, relationship
 
+from telasto.auth.constants import DEFAULT_PROJECT_ID
 from telasto.db.base import Base
-from telasto.db.models_auth import DEFAULT_PROJECT_ID
 
 KIND_LENGTH = 16
 NAME_LENGTH = 120

@@ -20,7 +20,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from telasto.auth.access import READ, SYSTEM_SCOPE, WRITE, scope_of
-from telasto.db.models_auth import BUILTIN_PROJECT_ID
+from telasto.auth.constants import BUILTIN_PROJECT_ID
 from telasto.db.models_library import DesignItem, DesignReference, DesignRevision
 from telasto.library.canonical import content_hash, spec_to_dict
 from telasto.library.diff import diff_specs

@@ -18,7 +18,7 @@ from http.cookies import CookieError, SimpleCookie
 
 import viser
 
-from telasto.api.deps import BEARER, SESSION_COOKIE, USER_HEADER
+from telasto.auth.constants import BEARER, SESSION_COOKIE, USER_HEADER
 
 MAX_CREDENTIAL_CHARS = 200  # longer than any token; the API refuses longer ones anyway
 

@@ -14,8 +14,8 @@ from typing import Any
 
 import httpx
 
+from telasto.auth.constants import DEFAULT_PROJECT_ID
 from telasto.config import Settings
-from telasto.db.models_auth import DEFAULT_PROJECT_ID
 from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer.identity import ClientIdentity

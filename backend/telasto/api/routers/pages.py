@@ -25,8 +25,9 @@ from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisco
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse, Response
 
 from telasto import __version__
-from telasto.api.deps import USER_HEADER, EngineDep, engine_of, request_token
+from telasto.api.deps import EngineDep, engine_of, request_token
 from telasto.api.page_access import PageLogin, PagePrincipal, can_see, connection_principal
+from telasto.auth.constants import USER_HEADER
 from telasto.config import get_settings
 
 router = APIRouter(include_in_schema=False)

@@ -1,7 +1,9 @@
-"""The REST routes of the design library, one router per kind (used by ``telasto.api.routers``).
+"""The REST routes of the design library: one generic router per kind, the import, an assembly's resolved rig.
 
 Routes translate between HTTP and ``telasto.library.service``; they never commit. Library errors are
 ``DomainError``s: the app's one handler answers them (``{"detail": [{"loc", "msg", "type"}]}``).
+``ROUTERS`` is what ``telasto.api.app`` includes, in this order (templates carry ``POST /api/import``: an import
+may hold specs of any kind).
 """
 
 from __future__ import annotations
@@ -29,6 +31,8 @@ from telasto.api.schemas_library import (
 from telasto.db.models_library import DesignRevision
 from telasto.library import exchange, service
 from telasto.library.errors import TooLargeError
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 MEDIA_TYPES = {"yaml": "application/yaml", "json": "application/json"}
 
@@ -151,3 +155,34 @@ async def _read_limited(request: Request, limit: int) -> bytes:
             raise TooLargeError(f"more than the {limit} bytes allowed", "body")
         chunks.append(chunk)
     return b"".join(chunks)
+
+
+def assemblies_router() -> APIRouter:
+    """The assemblies' design routes plus the resolved simulation rig of an assembly revision."""
+    router = design_router("assemblies")
+
+    @router.get("/{name}/rig", response_model=Type1Rig, summary="The resolved type-1 rig (SI, side view)",
+                responses=ITEM)  # fmt: skip
+    def assembly_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> Type1Rig:
+        return service.load_rig(session, name, revision)
+
+    @router.get(
+        "/{name}/vehicle-rig",
+        response_model=VehicleRig,
+        responses=ITEM,
+        summary="The resolved full-vehicle rig of a type-2/-3 assembly (SI, side view, nominal geometry)",
+    )
+    def assembly_vehicle_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> VehicleRig:
+        return service.load_vehicle_rig(session, name, revision)
+
+    return router
+
+
+def templates_router() -> APIRouter:
+    router = APIRouter()
+    router.include_router(design_router("templates"))
+    add_import_route(router)
+    return router
+
+
+ROUTERS = (templates_router(), design_router("subsystems"), assemblies_router(), design_router("materials"))
