@@ -14,19 +14,17 @@ from __future__ import annotations
 
 import os
 import shutil
-import uuid
 from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import telasto.sim  # noqa: F401 (first: selects Exudyn's fast module before a test module imports exudyn)
+import telasto.sim.engine  # noqa: F401 (first: selects Exudyn's fast module before a test module imports exudyn)
 from sqlalchemy import Engine, text
 from sqlalchemy.orm import Session
 from telasto.auth.service import ensure_builtin_projects
 from telasto.db.models import Base
 from telasto.db.session import make_engine, session_factory, upgrade_database
-
-POSTGRES_URL = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
+from testkit.postgres import POSTGRES_URL, private_schema
 
 
 @pytest.fixture(scope="session", autouse=True)
@@ -111,21 +109,11 @@ def seeded_sqlite_engine(_seeded_sqlite_file: Path, tmp_path: Path) -> Iterator[
 @pytest.fixture(scope="session")
 def _postgres_schema_engine() -> Iterator[Engine]:
     """An engine whose search_path is a fresh schema (safe beside other engineers' test runs)."""
-    schema = f"t_{uuid.uuid4().hex[:12]}"
-    admin = make_engine(POSTGRES_URL)
-    try:
-        with admin.begin() as connection:
-            connection.execute(text(f'CREATE SCHEMA "{schema}"'))
-    except Exception as exc:  # the server is not there: skip, do not fail
-        admin.dispose()
-        pytest.skip(f"PostgreSQL at {POSTGRES_URL} unavailable: {exc}")
-    engine = make_engine(POSTGRES_URL, connect_args={"options": f"-csearch_path={schema}"})
-    upgrade_database(engine)
-    yield engine
-    engine.dispose()
-    with admin.begin() as connection:
-        connection.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
-    admin.dispose()
+    with private_schema("t") as (schema, _url):
+        engine = make_engine(POSTGRES_URL, connect_args={"options": f"-csearch_path={schema}"})
+        upgrade_database(engine)
+        yield engine
+        engine.dispose()
 
 
 @pytest.fixture

@@ -3,7 +3,6 @@ built-in project, everything else to the default project; it downgrades and upgr
 
 from __future__ import annotations
 
-import uuid
 from collections.abc import Iterator
 from datetime import UTC, datetime
 from pathlib import Path
@@ -12,8 +11,8 @@ import pytest
 from alembic import command
 from sqlalchemy import Engine, text
 from telasto.db.session import alembic_config, make_engine, upgrade_database
+from testkit.postgres import POSTGRES_URL, private_schema
 
-POSTGRES_URL = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
 NOW = datetime(2026, 1, 2, tzinfo=UTC)
 
 
@@ -24,20 +23,8 @@ def old_database(request: pytest.FixtureRequest, tmp_path: Path) -> Iterator[Eng
         engine = make_engine(f"sqlite:///{tmp_path / 'old.db'}")
         yield from _at_0003(engine)
         return
-    schema = f"t_mig_{uuid.uuid4().hex[:10]}"
-    admin = make_engine(POSTGRES_URL)
-    try:
-        with admin.begin() as connection:
-            connection.execute(text(f'CREATE SCHEMA "{schema}"'))
-    except Exception as exc:
-        pytest.skip(f"PostgreSQL unavailable: {exc}")
-    engine = make_engine(POSTGRES_URL, connect_args={"options": f"-csearch_path={schema}"})
-    try:
-        yield from _at_0003(engine)
-    finally:
-        with admin.begin() as connection:
-            connection.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
-        admin.dispose()
+    with private_schema("t_mig") as (schema, _url):
+        yield from _at_0003(make_engine(POSTGRES_URL, connect_args={"options": f"-csearch_path={schema}"}))
 
 
 def _at_0003(engine: Engine) -> Iterator[Engine]:

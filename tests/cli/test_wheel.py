@@ -18,7 +18,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from e2e.browser_tools import VIEWPORT, chromium, free_port, screenshot
+from testkit.browser_tools import VIEWPORT, chromium, free_port, screenshot
 
 pytestmark = [pytest.mark.slow, pytest.mark.e2e]
 

@@ -16,8 +16,8 @@ from typing import Any
 
 import httpx
 import pytest
-from browser_tools import ARTIFACTS, chromium, free_port
 from test_study_pages import _full_study_view, _new_page
+from testkit.browser_tools import ARTIFACTS, chromium, free_port
 
 pytestmark = pytest.mark.e2e
 ROBUST = {

@@ -15,8 +15,8 @@ from typing import Any, cast
 import httpx
 import pytest
 import yaml
-from browser_tools import VIEWPORT, chromium, screenshot
 from test_workbench import Served, served
+from testkit.browser_tools import VIEWPORT, chromium, screenshot
 
 pytestmark = pytest.mark.e2e
 

@@ -16,9 +16,9 @@ from typing import Any, cast
 
 import httpx
 import pytest
-from browser_tools import ARTIFACTS, VIEWPORT, chromium, screenshot
 from playwright.sync_api import expect
 from test_workbench import Served, served
+from testkit.browser_tools import ARTIFACTS, VIEWPORT, chromium, screenshot
 
 pytestmark = pytest.mark.e2e
 

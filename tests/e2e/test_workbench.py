@@ -17,7 +17,7 @@ from pathlib import Path
 
 import httpx
 import pytest
-from browser_tools import ARTIFACTS, VIEWPORT, changed_pixels, chromium, free_port, screenshot
+from testkit.browser_tools import ARTIFACTS, VIEWPORT, changed_pixels, chromium, free_port, screenshot
 
 pytestmark = pytest.mark.e2e
 

@@ -9,9 +9,7 @@ from __future__ import annotations
 
 import json
 import math
-import sys
 from collections.abc import Iterator
-from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -19,11 +17,8 @@ import pytest
 from fastapi import FastAPI, HTTPException
 from fastapi.responses import HTMLResponse, Response, StreamingResponse
 from telasto.api.routers import pages
-
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "e2e"))
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "viewer"))
-from browser_tools import VIEWPORT, chromium, free_port, screenshot  # noqa: E402
-from fake_api import ServerThread  # noqa: E402
+from testkit.browser_tools import VIEWPORT, chromium, free_port, screenshot
+from testkit.fake_api import ServerThread
 
 pytestmark = pytest.mark.e2e
 WINDOW_S = (2.0, 3.0)

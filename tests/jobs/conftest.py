@@ -2,11 +2,9 @@
 
 from __future__ import annotations
 
-import uuid
 from collections.abc import Iterator
 
 import pytest
-from sqlalchemy import create_engine, text
 from sqlalchemy.orm import Session, sessionmaker
 from telasto.config import Settings, get_settings
 from telasto.db.base import Base
@@ -14,10 +12,9 @@ from telasto.db.models_jobs import Job, JobEvent, JobResult
 from telasto.db.session import upgrade_database
 from telasto_jobs.db import make_jobs_engine, make_session_factory
 from telasto_jobs.queue import JobQueue, make_queue
+from testkit.postgres import private_queue, private_schema
 
 JOB_TABLES = [Job.__table__, JobEvent.__table__, JobResult.__table__]
-POSTGRES_ADMIN_URL = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
-REDIS_URL = "redis://127.0.0.1:6379/0"
 
 
 def create_job_tables(url: str) -> None:
@@ -47,32 +44,13 @@ def queue(jobs_settings: Settings) -> JobQueue:
 @pytest.fixture(scope="module")
 def postgres_url() -> Iterator[str]:
     """A private schema in the shared ``test`` database, dropped afterwards (repeatable, no collisions)."""
-    schema = f"telasto_jobs_{uuid.uuid4().hex[:10]}"
-    admin = create_engine(POSTGRES_ADMIN_URL, isolation_level="AUTOCOMMIT")
-    try:
-        with admin.connect() as connection:
-            connection.execute(text(f'CREATE SCHEMA "{schema}"'))
-    except Exception as exc:  # pragma: no cover - depends on the machine
-        pytest.skip(f"PostgreSQL not reachable: {exc}")
-    url = f"{POSTGRES_ADMIN_URL}?options=-csearch_path%3D{schema}"
-    upgrade_database(url)  # the real migrations, 0002_jobs included
-    yield url
-    with admin.connect() as connection:
-        connection.execute(text(f'DROP SCHEMA "{schema}" CASCADE'))
-    admin.dispose()
+    with private_schema("telasto_jobs") as (_schema, url):
+        upgrade_database(url)  # the real migrations, 0002_jobs included
+        yield url
 
 
 @pytest.fixture(scope="module")
 def redis_queue_url() -> Iterator[str]:
     """A queue name of its own on the shared Redis; its keys are deleted afterwards."""
-    import redis
-
-    name = f"telastotest{uuid.uuid4().hex[:10]}"  # huey keeps only [a-z0-9] of a name
-    client = redis.Redis.from_url(REDIS_URL)
-    try:
-        client.ping()
-    except Exception as exc:  # pragma: no cover
-        pytest.skip(f"Redis not reachable: {exc}")
-    yield f"{REDIS_URL}?name={name}"
-    for key in client.scan_iter(f"huey.*{name}*"):
-        client.delete(key)
+    with private_queue("telastotest") as url:
+        yield url

@@ -21,8 +21,7 @@ from telasto.errors import describe
 from telasto.library.seed import ensure_seeded
 from telasto_jobs import interface
 from telasto_jobs.queue import make_queue
-
-from .stand_in import run_jobs
+from testkit.stand_in import run_jobs
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "studies" / "thesis-sled.yaml"
 SMALL = {

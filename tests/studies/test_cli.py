@@ -11,8 +11,7 @@ from sqlalchemy.orm import Session, sessionmaker
 from telasto.cli import main
 from telasto.cli.study_cmds import follow
 from telasto.studies import service
-
-from .stand_in import run_jobs
+from testkit.stand_in import run_jobs
 
 STUDY = {
     "name": "cli-small",

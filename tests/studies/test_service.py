@@ -10,8 +10,7 @@ from telasto.studies import service, views
 from telasto.studies.spec import StudySpec, VariantsExtension
 from telasto_jobs import interface
 from telasto_jobs.queue import JobQueue
-
-from .stand_in import run_jobs
+from testkit.stand_in import run_jobs
 
 SPEC = {
     "name": "small",

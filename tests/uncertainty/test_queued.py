@@ -18,8 +18,7 @@ from telasto.db.session import session_factory
 from telasto.errors import describe
 from telasto_jobs.queue import make_queue
 from telasto_jobs.worker import execute_job
-
-from .linear_stand_in import FAST, linear_runner
+from testkit.stand_in import FAST, linear_runner
 
 BEARING = "subsystems.rear_suspension.parameters.wheel_bearing_torque_nm"
 TARGET = 12.673

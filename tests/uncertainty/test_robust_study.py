@@ -17,8 +17,7 @@ from telasto.db.models_jobs import Job
 from telasto.db.session import session_factory
 from telasto_jobs.queue import make_queue
 from telasto_jobs.worker import execute_job
-
-from .linear_stand_in import FAST, linear_runner
+from testkit.stand_in import FAST, linear_runner
 
 STUDY = {
     "name": "robust-small",

@@ -2,9 +2,6 @@
 
 from __future__ import annotations
 
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 from telasto.sim_contract.rig import Type1Rig
@@ -20,6 +17,3 @@ def rig() -> Type1Rig:
 def poses() -> np.ndarray:
     return stadium_poses()
 
-
-# The browser helpers live with the e2e suite; the viewer's own browser tests share them.
-sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "e2e"))

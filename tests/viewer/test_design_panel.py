@@ -12,11 +12,11 @@ from typing import Any
 
 import pytest
 import viser
-from browser_tools import free_port
-from fake_api import FakeApi
 from telasto.sim_contract.rig import Type1Rig
 from telasto.viewer.design_panel import DesignPanel
 from telasto.viewer.hardpoints import ArmLink
+from testkit.browser_tools import free_port
+from testkit.fake_api import FakeApi
 from viewer_rigs import make_rig, stadium_poses
 
 

@@ -1,4 +1,4 @@
-"""A full-vehicle run in the 3D view, in a real browser, against the stand-in API (fake_api.py).
+"""A full-vehicle run in the 3D view, in a real browser, against the stand-in API (testkit/fake_api.py).
 
 The run is real: 1 s of the seeded thesis sled on the road (~3 CPU s), its progress events replayed as the
 job's event stream. Screenshots land in test-artifacts/ (vehicle_run_*.png).
@@ -11,11 +11,11 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import pytest
-from browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
-from fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, served, vehicle_run
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim_contract.settings import SimSettings
 from telasto.viewer.wrap import wrap_for_view
+from testkit.browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from testkit.fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, served, vehicle_run
 from viewer_rigs import make_rig
 
 pytestmark = pytest.mark.e2e

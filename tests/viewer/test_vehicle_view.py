@@ -12,7 +12,6 @@ from typing import Any
 import numpy as np
 import pytest
 import viser
-from browser_tools import free_port
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim.vehicle.run import simulate_vehicle
 from telasto.sim.wrapper import wrap_track
@@ -23,6 +22,7 @@ from telasto.viewer import vehicle_geometry as vg
 from telasto.viewer import vehicle_ground
 from telasto.viewer.runs import RunRecord
 from telasto.viewer.vehicle_scene import VehicleScene
+from testkit.browser_tools import free_port
 
 END_S = 0.4
 

@@ -1,4 +1,4 @@
-"""The 3D view in a real browser, through the same-origin relay, against a stand-in API (fake_api.py).
+"""The 3D view in a real browser, through the same-origin relay, against a stand-in API (testkit/fake_api.py).
 
 Checks: the track is drawn (pixels that change when the belt is hidden), per-client scenes (two pages, two
 selections), playback of a finished run with plots, and the relay's subprotocol forwarding.
@@ -11,10 +11,10 @@ from collections.abc import Iterator
 from dataclasses import dataclass
 
 import pytest
-from browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
-from fake_api import FakeApi, served
 from telasto.viewer import server as viewer_server
 from telasto.viewer.wrap import wrap_for_view
+from testkit.browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from testkit.fake_api import FakeApi, served
 from viewer_rigs import make_rig
 
 pytestmark = pytest.mark.e2e

@@ -5,9 +5,9 @@ from __future__ import annotations
 import socket
 
 import httpx
-from browser_tools import free_port
 from telasto.config import Settings
 from telasto.viewer import server as viewer_server
+from testkit.browser_tools import free_port
 
 
 def test_viewer_reports_the_next_port_when_the_configured_one_is_taken() -> None:

@@ -16,7 +16,6 @@ from typing import Any
 
 import numpy as np
 import uvicorn
-from browser_tools import free_port  # tests/e2e, on the path through tests/viewer/conftest.py
 from fastapi import FastAPI, HTTPException
 from fastapi.responses import StreamingResponse
 from sqlalchemy import create_engine
@@ -27,6 +26,8 @@ from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.settings import SimSettings
 from telasto.sim_contract.vehicle_rig import VehicleRig
 from telasto.viewer import server as viewer_server
+
+from testkit.browser_tools import free_port
 
 HARDPOINTS = {
     "hpl_f_arm_to_frame": (262.13, -204.75, -13.115), "hpl_f_armaxle": (553.982, -112.0, -172.575),
