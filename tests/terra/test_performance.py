@@ -9,8 +9,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 from pydantic import ValidationError
-from telasto.terra.models import CurveCase, TerraInputError, TrackCase, describe_validation_error
+from telasto.terra.models import CurveCase, TrackCase, describe_validation_error
 from telasto.terra.performance import slip_curve, track_performance
+from telasto.terra.soil import TerraInputError
 
 SWEDISH = {
     "n": 1.44,

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import pytest
-from telasto.terra.models import TerraInputError
+from telasto.terra.soil import TerraInputError
 from telasto.terra.soils import get_soil, load_library, resolve_soil
 
 

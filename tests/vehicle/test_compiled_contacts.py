@@ -17,7 +17,8 @@ import numpy as np
 import pytest
 from telasto.sim.engine import eii, exu
 from telasto.sim.vehicle.limits import OneSidedSprings, one_sided_force_n
-from telasto.sim.vehicle.road import NUMPY_OPS, RoadLaw, _segment_function, _wheel_function, profile_height_m
+from telasto.sim.vehicle.profile import NUMPY_OPS, profile_height_m
+from telasto.sim.vehicle.road import RoadLaw, _segment_function, _wheel_function
 from telasto.sim_contract.rig import ContactParams
 
 G = 9.81

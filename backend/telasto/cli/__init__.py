@@ -23,15 +23,13 @@ from telasto.cli import (
     study_cmds,
     terra_cmds,
 )
+from telasto.cli.errors import CliError
 
 COMMAND_MODULES = (
     library_cmds, terra_cmds, sim_cmds, predict_cmds, jobs_cmds, study_cmds, auth_cmds, login_cmds, backup_cmds,
 )  # fmt: skip
+__all__ = ["CliError", "build_parser", "main"]
 INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
-
-
-class CliError(Exception):
-    """A user error: printed as ``telasto: error: ...`` with exit status 2, never as a traceback."""
 
 
 def build_parser() -> argparse.ArgumentParser:

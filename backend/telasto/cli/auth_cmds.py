@@ -11,17 +11,12 @@ import sys
 from collections.abc import Callable
 from typing import Any, TypeVar
 
+from telasto.cli.errors import CliError
 from telasto.cli.options import add_json, print_json
 from telasto.config import get_settings
 
 ROLE_CHOICES = ("owner", "member", "viewer")
 T = TypeVar("T")
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports this module
-
-    return CliError(message)
 
 
 def _session() -> Any:
@@ -35,7 +30,7 @@ def _session() -> Any:
         with engine.begin() as connection:
             ensure_builtin_projects(connection)
     except Exception as exc:  # an unreachable or broken database is a user-facing error
-        raise _error(f"database {get_settings().database_kind}: {type(exc).__name__}: {exc}") from exc
+        raise CliError(f"database {get_settings().database_kind}: {type(exc).__name__}: {exc}") from exc
     return session_factory(engine)()
 
 
@@ -45,7 +40,7 @@ def _call(function: Callable[..., T], *args: Any) -> T:
     try:
         return function(*args)
     except AuthError as exc:
-        raise _error(str(exc)) from exc
+        raise CliError(str(exc)) from exc
 
 
 def _admin() -> Any:
@@ -80,7 +75,7 @@ def cmd_users_password(args: argparse.Namespace) -> int:
 
     password = _password(args)
     if password is None:
-        raise _error("give --password-stdin or --prompt-password")
+        raise CliError("give --password-stdin or --prompt-password")
     with _session() as session:
         _call(service.set_password, session, args.name, password)
     print(f"password of {args.name} set")

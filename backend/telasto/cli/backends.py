@@ -9,6 +9,7 @@ from __future__ import annotations
 
 from typing import Any, Protocol
 
+from telasto.cli.errors import CliError
 from telasto.client.credentials import configured_server
 
 
@@ -36,7 +37,6 @@ class Backend(Protocol):
 
 def select_backend() -> Backend:
     """The remote backend when a server is configured, else the local one."""
-    from telasto.cli import CliError
 
     try:
         server = configured_server()
@@ -53,7 +53,6 @@ def select_backend() -> Backend:
 
 def only_local(backend: Backend, option: str) -> None:
     """Refuse an option that needs this machine's database or processes while a server is configured."""
-    from telasto.cli import CliError
 
     if backend.where != "local":
         raise CliError(f"{option}: only without a server (unset TELASTO_SERVER or `telasto logout`)")

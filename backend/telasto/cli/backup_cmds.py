@@ -10,6 +10,7 @@ import argparse
 from pathlib import Path
 from typing import Any
 
+from telasto.cli.errors import CliError
 from telasto.config import get_settings
 
 
@@ -25,12 +26,6 @@ def register(sub: Any) -> None:
     restore.set_defaults(func=cmd_restore)
 
 
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports this module
-
-    return CliError(message)
-
-
 def _url(args: argparse.Namespace) -> str:
     return str(args.database_url or get_settings().resolved_database_url)
 
@@ -40,13 +35,13 @@ def cmd_backup(args: argparse.Namespace) -> int:
 
     target: Path = args.file
     if target.exists() and not args.force:
-        raise _error(f"file: {target} exists; choose another name or pass --force")
+        raise CliError(f"file: {target} exists; choose another name or pass --force")
     if not target.parent.is_dir():
-        raise _error(f"file: folder {target.parent} does not exist")
+        raise CliError(f"file: folder {target.parent} does not exist")
     try:
         manifest = backup(_url(args), target)
     except BackupError as exc:
-        raise _error(str(exc)) from exc
+        raise CliError(str(exc)) from exc
     rows = sum(entry["rows"] for entry in manifest["tables"])
     print(f"{target}: {rows} rows of {len(manifest['tables'])} tables, schema {manifest['schema_revision']}")
     return 0
@@ -56,11 +51,11 @@ def cmd_restore(args: argparse.Namespace) -> int:
     from telasto.db.backup import BackupError, restore
 
     if not args.file.is_file():
-        raise _error(f"file: {args.file} does not exist")
+        raise CliError(f"file: {args.file} does not exist")
     try:
         manifest = restore(_url(args), args.file)
     except BackupError as exc:
-        raise _error(str(exc)) from exc
+        raise CliError(str(exc)) from exc
     rows = sum(entry["rows"] for entry in manifest["tables"])
     print(f"restored {rows} rows from {args.file} (made {manifest['created_at']} on {manifest['source_database']})")
     return 0

@@ -15,6 +15,7 @@ from datetime import datetime
 from typing import Any
 
 from telasto.cli.backends import Backend, only_local, select_backend
+from telasto.cli.errors import CliError
 from telasto.cli.options import SPEED_HELP, WINDOW_HELP, add_json, parse_speeds, parse_window, print_json
 from telasto.cli.progress import ProgressView
 from telasto.config import get_settings
@@ -22,12 +23,6 @@ from telasto.config import get_settings
 FINAL_STATES = ("succeeded", "failed", "diverged", "cancelled")
 HINT_AFTER_S = 5.0
 POLL_S = 0.25
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError
-
-    return CliError(message)
 
 
 def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
@@ -92,13 +87,13 @@ def cmd_worker(args: argparse.Namespace) -> int:
     settings = get_settings()
     concurrency = args.concurrency or settings.worker_concurrency
     if not 1 <= concurrency <= 64:
-        raise _error(f"--concurrency: must be between 1 and 64, got {concurrency}")
+        raise CliError(f"--concurrency: must be between 1 and 64, got {concurrency}")
     if args.lease_seconds < 1 or args.reaper_interval <= 0 or args.orphan_grace <= 0:
-        raise _error("--lease-seconds must be >= 1, --reaper-interval and --orphan-grace > 0")
+        raise CliError("--lease-seconds must be >= 1, --reaper-interval and --orphan-grace > 0")
     try:
         runner = load_callable(args.runner) if args.runner else simulate_runner
     except (ValueError, ImportError) as exc:
-        raise _error(f"--runner: {exc}") from exc
+        raise CliError(f"--runner: {exc}") from exc
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
     options = WorkerOptions(
         concurrency=concurrency, lease_s=args.lease_seconds, reaper_interval_s=args.reaper_interval,
@@ -113,7 +108,7 @@ def _parse_schedule(text: str) -> list[tuple[float, float]]:
     try:
         return [(float(t), float(v)) for t, v in (point.split(":") for point in text.split(","))]
     except ValueError as exc:
-        raise _error(f"--schedule: expected 't:v,t:v,...' with numbers, got {text!r}") from exc
+        raise CliError(f"--schedule: expected 't:v,t:v,...' with numbers, got {text!r}") from exc
 
 
 def _parse_solver(pairs: list[str]) -> dict[str, Any] | None:
@@ -125,11 +120,11 @@ def _parse_solver(pairs: list[str]) -> dict[str, Any] | None:
     for pair in pairs:
         key, sep, value = pair.partition("=")
         if not sep or not key:
-            raise _error(f"--solver: expected KEY=VALUE, got {pair!r}")
+            raise CliError(f"--solver: expected KEY=VALUE, got {pair!r}")
         try:
             solver[key] = load_yaml(value)
         except (yaml.YAMLError, DocumentLimitError) as exc:
-            raise _error(f"--solver {key}: not a YAML value: {str(exc).splitlines()[0]}") from exc
+            raise CliError(f"--solver {key}: not a YAML value: {str(exc).splitlines()[0]}") from exc
     return solver or None
 
 
@@ -149,7 +144,7 @@ def _job_requests(args: argparse.Namespace) -> list[dict[str, Any]]:
     except ValidationError as exc:
         first = exc.errors()[0]
         where = ".".join(str(part) for part in first["loc"]) or "job"
-        raise _error(f"{where}: {first['msg']}") from exc
+        raise CliError(f"{where}: {first['msg']}") from exc
 
 
 def cmd_run(args: argparse.Namespace) -> int:

@@ -16,15 +16,10 @@ from pathlib import Path
 from typing import Any
 
 from telasto.cli.backends import select_backend
+from telasto.cli.errors import CliError
 from telasto.cli.local_backend import KIND_CHOICES
 from telasto.cli.options import add_json, print_json
 from telasto.config import Settings, get_settings
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports this module
-
-    return CliError(message)
 
 
 def serve_settings(host: str | None, port: int | None, base: Settings | None = None) -> Settings:
@@ -40,7 +35,7 @@ def serve_settings(host: str | None, port: int | None, base: Settings | None = N
     except ValidationError as exc:
         problem = exc.errors()[0]
         field = ".".join(str(part) for part in problem["loc"]) or "settings"
-        raise _error(f"--{field}: {problem['msg']}") from exc
+        raise CliError(f"--{field}: {problem['msg']}") from exc
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -64,7 +59,7 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
         # head: also the built-in projects and designs, as every other command and the server see them
         prepare_database(url) if args.revision == "head" else upgrade_database(url, args.revision)
     except Exception as exc:
-        raise _error(f"db upgrade failed: {type(exc).__name__}: {exc}") from exc
+        raise CliError(f"db upgrade failed: {type(exc).__name__}: {exc}") from exc
     print(f"database ({get_settings().database_kind}) at revision {args.revision}")
     return 0
 
@@ -72,7 +67,7 @@ def cmd_db_upgrade(args: argparse.Namespace) -> int:
 def cmd_import(args: argparse.Namespace) -> int:
     path = Path(args.file)
     if not path.is_file():
-        raise _error(f"FILE: no such file: {path}")
+        raise CliError(f"FILE: no such file: {path}")
     result = select_backend().import_specs(path.read_bytes(), args.user, args.project)
     if args.json:
         print_json(result)

@@ -10,16 +10,11 @@ from typing import Any, Literal
 
 from sqlalchemy.orm import Session, sessionmaker
 
+from telasto.cli.errors import CliError
 from telasto.config import get_settings
 
 KIND_CHOICES = ("templates", "subsystems", "assemblies", "materials")
 LOCAL_JOB_USER = "local"
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports this module's users
-
-    return CliError(message)
 
 
 def prepared_url() -> str:
@@ -31,7 +26,7 @@ def prepared_url() -> str:
     try:
         prepare_database(url)
     except Exception as exc:  # an unreachable or broken database is a user-facing error
-        raise _error(f"database {settings.database_kind}: {type(exc).__name__}: {exc}") from exc
+        raise CliError(f"database {settings.database_kind}: {type(exc).__name__}: {exc}") from exc
     return url
 
 
@@ -60,7 +55,7 @@ def _bind_project(session: Session, project: str) -> None:
     session.rollback()  # the look-up must not hold a transaction open
     if scope.project_id is None:
         session.close()
-        raise _error(f"--project: no project named '{project[:120]}'")
+        raise CliError(f"--project: no project named '{project[:120]}'")
     bind_scope(session, scope)
 
 
@@ -79,11 +74,11 @@ def _service_errors() -> Iterator[None]:
     try:
         yield
     except LibraryError as exc:
-        raise _error(describe(exc.problems)) from exc
+        raise CliError(describe(exc.problems)) from exc
     except DocumentLimitError as exc:
-        raise _error(f"document refused: {exc.message}") from exc
+        raise CliError(f"document refused: {exc.message}") from exc
     except (StudyError, JobError, MeasurementError, MeasurementNotFoundError) as exc:
-        raise _error(str(exc)) from exc
+        raise CliError(str(exc)) from exc
 
 
 def _job_json(job: Any) -> dict[str, Any]:
@@ -235,7 +230,7 @@ def _find_kind(session: Session, name: str) -> str:
 
 def _one_kind(found: list[str], name: str) -> str:
     if not found:
-        raise _error(f"NAME: nothing named '{name}'")
+        raise CliError(f"NAME: nothing named '{name}'")
     if len(found) > 1:
-        raise _error(f"NAME: '{name}' exists as {' and '.join(found)}; give --kind")
+        raise CliError(f"NAME: '{name}' exists as {' and '.join(found)}; give --kind")
     return found[0]

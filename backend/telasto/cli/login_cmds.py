@@ -11,13 +11,8 @@ import argparse
 import sys
 from typing import Any
 
+from telasto.cli.errors import CliError
 from telasto.cli.options import add_json, print_json
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError
-
-    return CliError(message)
 
 
 def _read_token(args: argparse.Namespace) -> str:
@@ -28,7 +23,7 @@ def _read_token(args: argparse.Namespace) -> str:
 
         token = getpass.getpass(f"API token for {args.server} (telasto tokens create NAME on the server): ").strip()
     if not token:
-        raise _error("token: empty")
+        raise CliError("token: empty")
     return token
 
 
@@ -39,7 +34,7 @@ def cmd_login(args: argparse.Namespace) -> int:
     try:
         url = normalise_url(args.server)
     except ValueError as exc:
-        raise _error(f"--server: {exc}") from exc
+        raise CliError(f"--server: {exc}") from exc
     token = _read_token(args)
     with ApiClient(Server(url=url, token=token)) as client:
         me = client.get_json("/api/auth/me")

@@ -11,15 +11,11 @@ import math
 import sys
 from typing import Any
 
+from telasto.cli.errors import CliError
+
 SPEED_HELP = "track speed in km/h, or a comma list for one run per speed: 10,25,50"
 WINDOW_HELP = "averaging window A,B in s (e.g. 6,9)"
 JSON_HELP = "print JSON (the API's shape) instead of text"
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports the command modules
-
-    return CliError(message)
 
 
 def parse_speeds(text: str, option: str = "--speed-kmh") -> list[float]:
@@ -27,9 +23,9 @@ def parse_speeds(text: str, option: str = "--speed-kmh") -> list[float]:
     try:
         speeds = [float(part) for part in text.split(",") if part.strip()]
     except ValueError as exc:
-        raise _error(f"{option}: expected numbers like 25 or 10,25,50, got {text!r}") from exc
+        raise CliError(f"{option}: expected numbers like 25 or 10,25,50, got {text!r}") from exc
     if not speeds or any(not math.isfinite(v) for v in speeds):
-        raise _error(f"{option}: expected finite numbers, got {text!r}")
+        raise CliError(f"{option}: expected finite numbers, got {text!r}")
     return speeds
 
 
@@ -43,7 +39,7 @@ def parse_window(text: str | None, option: str = "--window") -> tuple[float, flo
     except ValueError:
         start = end = math.nan
     if not (math.isfinite(start) and math.isfinite(end)):
-        raise _error(f"{option}: expected A,B in seconds, got {text!r}")
+        raise CliError(f"{option}: expected A,B in seconds, got {text!r}")
     return (start, end)
 
 

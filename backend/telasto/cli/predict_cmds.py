@@ -15,16 +15,11 @@ import math
 import sys
 from typing import Any
 
+from telasto.cli.errors import CliError
 from telasto.cli.options import parse_speeds
 from telasto.cli.sim_cmds import window_or_default
 
 MAX_SAMPLES = 1000
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError
-
-    return CliError(message)
 
 
 def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
@@ -55,7 +50,7 @@ def parse_calibration(text: str | None) -> Any:
     except ValueError:
         speed = torque = math.nan
     if not (math.isfinite(speed) and math.isfinite(torque)) or speed <= 0 or torque <= 0:
-        raise _error(f"--calibrate-to: expected SPEED:TORQUE_NM with both > 0, e.g. 25:12.673, got {text!r}")
+        raise CliError(f"--calibrate-to: expected SPEED:TORQUE_NM with both > 0, e.g. 25:12.673, got {text!r}")
     return Calibration(speed_kmh=speed, torque_nm=torque)
 
 
@@ -70,7 +65,7 @@ def resolve_design(assembly: str, revision: int | None) -> tuple[Any, Any]:
     try:
         return source, resolve_assembly(source, assembly, revision)
     except ResolutionError as exc:
-        raise _error(f"--assembly {assembly}: {exc}") from exc
+        raise CliError(f"--assembly {assembly}: {exc}") from exc
 
 
 def _database_source() -> Any:
@@ -95,16 +90,16 @@ def _check(args: argparse.Namespace, speeds: list[float]) -> Any:
     from telasto.uncertainty.predict import RunPlan
 
     if not 1 <= args.samples <= MAX_SAMPLES:
-        raise _error(f"--samples: must be 1..{MAX_SAMPLES}, got {args.samples}")
+        raise CliError(f"--samples: must be 1..{MAX_SAMPLES}, got {args.samples}")
     if args.workers < 1:
-        raise _error(f"--workers: must be >= 1, got {args.workers}")
+        raise CliError(f"--workers: must be >= 1, got {args.workers}")
     plan = RunPlan(end_time_s=args.end_time, window_s=window_or_default(args.window, args.end_time))
     try:
         for speed in speeds:
             plan.settings(speed)
     except ValidationError as exc:
         first = exc.errors()[0]
-        raise _error(f"--speed-kmh/--end-time/--window: {first['msg']}") from exc
+        raise CliError(f"--speed-kmh/--end-time/--window: {first['msg']}") from exc
     return plan
 
 
@@ -117,7 +112,7 @@ def cmd_predict(args: argparse.Namespace) -> int:
     calibration = parse_calibration(args.calibrate_to)
     source, resolved = resolve_design(args.assembly, args.revision)
     if resolved.rig != "type1":
-        raise _error(f"--assembly {args.assembly}: predict runs type-1 assemblies; this one is {resolved.rig}")
+        raise CliError(f"--assembly {args.assembly}: predict runs type-1 assemblies; this one is {resolved.rig}")
     dims, matrix, tasks = build_tasks(source, resolved, speeds, args.samples, args.seed, plan, calibration)
     done = [0]
 

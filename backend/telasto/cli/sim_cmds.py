@@ -13,6 +13,7 @@ import json
 from pathlib import Path
 from typing import Any
 
+from telasto.cli.errors import CliError
 from telasto.cli.options import SPEED_HELP, WINDOW_HELP, add_json, parse_speeds, parse_window
 from telasto.cli.progress import ProgressView
 
@@ -45,12 +46,6 @@ VEHICLE_KEYS = (  # docs/vehicle.md
     "torque_drift_nm", "torque_subwindow_spread_nm", "speed_drift_kmh", "steady_torque_limit_nm",
     "steady_speed_limit_kmh",
 )  # fmt: skip
-
-
-def _error(message: str) -> Exception:
-    from telasto.cli import CliError  # imported here: telasto.cli imports this module
-
-    return CliError(message)
 
 
 def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
@@ -123,7 +118,7 @@ def make_settings(args: argparse.Namespace, speed_kmh: float, rig: Any = None) -
             "window_s": "--window",
             "step_s": "--step",
         }.get(field.split(".")[0], field)
-        raise _error(f"{option}: {first['msg']}") from exc
+        raise CliError(f"{option}: {first['msg']}") from exc
 
 
 def resolve_rig(
@@ -145,7 +140,7 @@ def resolve_rig(
             return _rig_from_database(load_rig, assembly, revision)
         except _DatabaseUnavailableError:
             if assembly != THESIS_ASSEMBLY:
-                raise _error(f"--assembly {assembly}: the design database is not available") from None
+                raise CliError(f"--assembly {assembly}: the design database is not available") from None
     if assembly == THESIS_ASSEMBLY and revision in (None, 1):
         from telasto.library.to_rig import thesis_type1_rig
 
@@ -154,7 +149,7 @@ def resolve_rig(
         from telasto.library.to_vehicle import seed_vehicle_rig
 
         return seed_vehicle_rig(assembly)
-    raise _error(f"--assembly {assembly}: unknown assembly (without a database only {THESIS_ASSEMBLY})")
+    raise CliError(f"--assembly {assembly}: unknown assembly (without a database only {THESIS_ASSEMBLY})")
 
 
 class _DatabaseUnavailableError(Exception):
@@ -169,18 +164,18 @@ def _vehicle_options(rig: Any, terrain: str | None, towing_n: float, road: str |
     from telasto.sim_contract.vehicle_rig import VehicleRig
 
     if not isinstance(rig, VehicleRig):
-        raise _error("--terrain/--towing-force/--road-file: only for a full-vehicle (type 2/3) assembly")
+        raise CliError("--terrain/--towing-force/--road-file: only for a full-vehicle (type 2/3) assembly")
     if towing_n < 0:
-        raise _error("--towing-force: must be >= 0 N")
+        raise CliError("--towing-force: must be >= 0 N")
     try:
         rig = rig if terrain is None else vehicle_with_terrain(rig, load_seed_library(), terrain)
     except ResolutionError as exc:
-        raise _error(f"--terrain {terrain}: {exc.reason}") from exc
+        raise CliError(f"--terrain {terrain}: {exc.reason}") from exc
     if road is not None:
         try:
             rig = road_from_file(rig, road)
         except (OSError, ValueError) as exc:  # TeimOrbitError and ResolutionError are ValueErrors
-            raise _error(f"--road-file {road}: {exc}") from exc
+            raise CliError(f"--road-file {road}: {exc}") from exc
     return rig.model_copy(update={"towing_force_n": towing_n})
 
 
@@ -203,7 +198,7 @@ def _rig_from_database(load_rig: Any, assembly: str, revision: int | None) -> An
     except Exception as exc:  # library errors (not found, invalid) are the user's
         detail = getattr(exc, "problems", None)
         text = "; ".join(p.get("msg", "") for p in detail) if detail else str(exc)
-        raise _error(
+        raise CliError(
             f"--assembly {assembly}" + (f" --revision {revision}" if revision else "") + f": {text}"
         ) from exc
     finally:
@@ -246,9 +241,9 @@ def run_one(rig: Any, args: argparse.Namespace, speed: float, sweep: bool) -> di
         with ProgressView(f"simulate {speed:g} km/h") as view:
             result = run(rig, settings, on_progress=lambda e: view.update(e.fraction, f"t={e.sim_time_s:6.2f} s"))
     except WrapError as exc:
-        raise _error(f"--assembly {args.assembly}: the track cannot be wrapped: {exc}") from exc
+        raise CliError(f"--assembly {args.assembly}: the track cannot be wrapped: {exc}") from exc
     except (NoBearingError, VehicleStartError) as exc:
-        raise _error(f"--assembly {args.assembly}: {exc}") from exc
+        raise CliError(f"--assembly {args.assembly}: {exc}") from exc
     summary = {key: result.summary.get(key) for key in SUMMARY_KEYS + (VEHICLE_KEYS if vehicle else ())}
     summary["speed_kmh"] = speed
     if args.out:
@@ -279,7 +274,7 @@ def cmd_simulate(args: argparse.Namespace) -> int:
     for speed in speeds:
         make_settings(args, speed)  # reject bad settings before any simulation
     if args.out and Path(args.out).suffix.lower() not in (".parquet", ".csv"):
-        raise _error(f"--out {args.out}: use a .parquet or .csv file name")
+        raise CliError(f"--out {args.out}: use a .parquet or .csv file name")
     rig = resolve_rig(args.assembly, args.revision, args.terrain, args.towing_force, args.road_file)
     summaries = [run_one(rig, args, speed, len(speeds) > 1) for speed in speeds]
     if args.json:

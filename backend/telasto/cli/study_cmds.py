@@ -18,6 +18,7 @@ from pathlib import Path
 from typing import Any
 
 from telasto.cli.backends import Backend, only_local, select_backend
+from telasto.cli.errors import CliError
 from telasto.cli.local_backend import LocalBackend
 from telasto.cli.options import WINDOW_HELP, add_json, parse_window, print_json
 from telasto.cli.progress import ProgressView
@@ -96,7 +97,6 @@ def load_spec_file(path: Path, confirm: bool = False) -> StudySpec:
     import yaml
     from pydantic import ValidationError
 
-    from telasto.cli import CliError
     from telasto.config import get_settings
     from telasto.safe_docs import DocumentLimitError, load_yaml
 
@@ -270,7 +270,6 @@ def cmd_export(args: argparse.Namespace) -> int:
 
 
 def cmd_measured_import(args: argparse.Namespace) -> int:
-    from telasto.cli import CliError
     from telasto.studies import measurement_service as ms
     from telasto.studies.measured import window_mean
 

@@ -1,8 +1,7 @@
 """``telasto terra ...``: track performance, slip curve, soil library, Adams file import, Attachment 1 audit.
 
 Cases are JSON in SI with the units in the key names (`telasto.terra.models.TrackCase`), read from stdin or
-``--case FILE``. User errors raise `telasto.cli.CliError` (imported lazily: `telasto.cli` imports
-this module).
+``--case FILE``. User errors raise `telasto.cli.errors.CliError`.
 """
 
 from __future__ import annotations
@@ -16,13 +15,13 @@ from typing import Any, NoReturn
 
 from pydantic import BaseModel, ValidationError
 
+from telasto.cli.errors import CliError
 from telasto.safe_docs import DocumentLimitError, load_json
-from telasto.terra.models import CurveCase, TerraInputError, TrackCase, describe_validation_error
+from telasto.terra.models import CurveCase, TrackCase, describe_validation_error
+from telasto.terra.soil import TerraInputError
 
 
 def _fail(message: str) -> NoReturn:
-    from telasto.cli import CliError
-
     raise CliError(message)
 
 

@@ -39,7 +39,7 @@ from telasto.sim_contract.vehicle_rig import (
     SoftSoil,
     VehicleRig,
 )
-from telasto.terra.models import TerraInputError
+from telasto.terra.soil import TerraInputError
 from telasto.terra.soils import resolve_soil
 
 LUMPED_INTO_RAILS = ("tensioner", "r_axle")  # carried by the rails; their slide is the Type1Rig tensioner

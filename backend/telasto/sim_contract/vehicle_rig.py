@@ -13,7 +13,7 @@ from typing import Literal
 from pydantic import BaseModel, ConfigDict, Field, model_validator
 
 from telasto.sim_contract.rig import ContactParams, Point2, Type1Rig
-from telasto.terra.models import SoilParameters
+from telasto.terra.soil import SoilParameters
 
 CHASSIS = "chassis"  # the body name the linkage, the sprocket and the front suspension hang from
 

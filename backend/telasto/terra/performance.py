@@ -12,14 +12,8 @@ from typing import Any
 import numpy as np
 
 from telasto.terra import grousers, relations, traction
-from telasto.terra.models import (
-    CurveCase,
-    SlipCurve,
-    SoilParameters,
-    TerraInputError,
-    TrackCase,
-    TrackPerformance,
-)
+from telasto.terra.models import CurveCase, SlipCurve, TrackCase, TrackPerformance
+from telasto.terra.soil import SoilParameters, TerraInputError
 
 
 def case_load_n(case: TrackCase) -> float:

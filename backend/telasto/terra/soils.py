@@ -7,7 +7,7 @@ from importlib import resources
 import yaml
 from pydantic import BaseModel, ConfigDict, ValidationError
 
-from telasto.terra.models import SoilParameters, TerraInputError
+from telasto.terra.soil import SoilParameters, TerraInputError
 
 
 class LibrarySoilParameters(BaseModel):

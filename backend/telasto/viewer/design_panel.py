@@ -5,16 +5,32 @@ from __future__ import annotations
 
 import threading
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import Any, Protocol
 
 import viser
 
+from telasto.sim_contract.rig import Type1Rig
 from telasto.viewer.design_edits import Editable, editables, edited_subsystem, edited_template, preview_rig
+from telasto.viewer.hardpoints import ArmLink
 from telasto.viewer.run_follow import follow, progress_line
-from telasto.viewer.source import SourceError
+from telasto.viewer.source import ApiSource, SourceError
 
-if TYPE_CHECKING:
-    from telasto.viewer.session import ClientSession
+
+class PanelHost(Protocol):
+    """What the panel needs of its client's session (``viewer.session.ClientSession``): the API source, the rig
+    shown, its arm links, drawing a previewed rig and opening a submitted job."""
+
+    source: ApiSource
+
+    @property
+    def rig(self) -> Type1Rig | None: ...
+
+    @property
+    def arms(self) -> list[ArmLink]: ...
+
+    def show_rig(self, rig: Type1Rig, arms: list[ArmLink] | None = None) -> bool: ...
+
+    def open_job(self, job_id: str) -> None: ...
 
 # The key values of the brief come first in the value list; the rest follow alphabetically.
 KEY_FIRST = (
@@ -44,7 +60,7 @@ def _key_order(edit: Editable) -> tuple[int, str]:
 class DesignPanel:
     """Interactive design of the shown assembly; saving goes through the library API, running through jobs."""
 
-    def __init__(self, gui: viser.GuiApi, session: ClientSession, assembly: str) -> None:
+    def __init__(self, gui: viser.GuiApi, session: PanelHost, assembly: str) -> None:
         self._gui, self._session, self._assembly = gui, session, assembly
         self._pending = PendingChanges()
         self._specs: dict[str, dict[str, Any]] = {}  # subsystem name -> public item (latest)

@@ -13,8 +13,9 @@ from fastapi import APIRouter, Body
 from telasto.api.schemas_errors import BODY, ITEM, errors
 from telasto.errors import DomainError, problem
 from telasto.terra.adams_files import import_adams_file
-from telasto.terra.models import CurveCase, SlipCurve, TerraInputError, TrackCase, TrackPerformance
+from telasto.terra.models import CurveCase, SlipCurve, TrackCase, TrackPerformance
 from telasto.terra.performance import slip_curve, track_performance
+from telasto.terra.soil import TerraInputError
 from telasto.terra.soils import get_soil, load_library
 from telasto.terra.teim_orbit import TeimOrbitError
 

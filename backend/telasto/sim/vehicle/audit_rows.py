@@ -15,7 +15,8 @@ import numpy as np
 
 from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
-from telasto.sim.vehicle.road import NUMPY_OPS, RoadGround
+from telasto.sim.vehicle.profile import NUMPY_OPS
+from telasto.sim.vehicle.road import RoadGround
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
 LOAD_NAMES = ("skis:compaction", "skis:friction", "skis:normal", "belly", "aero", "towing")

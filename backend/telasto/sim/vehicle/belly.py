@@ -20,7 +20,7 @@ import numpy as np
 
 from telasto.sim_contract.vehicle_rig import Belly, VehicleRig
 from telasto.terra import relations
-from telasto.terra.models import SoilParameters
+from telasto.terra.soil import SoilParameters
 
 CELL_M = 0.01  # belly cells along the skid plate
 REG_SPEED_M_S = 0.1  # sliding speed below which the shear is scaled down linearly (as the skis' drag)

@@ -26,12 +26,12 @@ import numpy as np
 
 from telasto.sim.vehicle import snow_kernel as sk
 from telasto.sim.vehicle.belly import BellyContact
+from telasto.sim.vehicle.bound_model import BoundModel
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 from telasto.terra import grousers, relations
 
 if TYPE_CHECKING:
     from telasto.sim.track_element import TrackElement
-    from telasto.sim.vehicle.model import VehicleModel
 
 RUT_CELL_M = 0.005  # resolution of the terrain memory along x
 FLAT_SIN = 0.1  # segments within ~6 deg of horizontal count as the flat contact (slip measurement)
@@ -135,7 +135,7 @@ class SnowGround:
         """(n, 2) X, Y snow forces on the segments' outer points of the last update (N)."""
         return self.loads[:, :2]
 
-    def bind(self, model: VehicleModel) -> None:
+    def bind(self, model: BoundModel) -> None:
         """Take the state indices after the system is assembled."""
         self._seg0 = model.mbs.GetNodeODE2Index(model.segment_nodes[0])
         self._front = model.mbs.GetNodeODE2Index(model.nodes["front"])

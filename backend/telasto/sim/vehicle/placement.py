@@ -12,6 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from telasto.sim.vehicle.profile import NUMPY_OPS, profile_height_m  # the road contact's own profile
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
 from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
 
@@ -56,8 +57,6 @@ def ground_height_m(rig: VehicleRig, x_m: np.ndarray | float) -> np.ndarray:
     terrain = rig.terrain
     x = np.asarray(x_m, dtype=float)
     if isinstance(terrain, HardRoad) and terrain.profile:
-        from telasto.sim.vehicle.road import NUMPY_OPS, profile_height_m  # the road contact's own profile
-
         return np.asarray(profile_height_m(terrain.profile, x, NUMPY_OPS), dtype=float)
     return np.full_like(x, terrain.surface_z_m)
 

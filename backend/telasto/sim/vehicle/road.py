@@ -17,38 +17,15 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 from types import SimpleNamespace
-from typing import TYPE_CHECKING, Any
+from typing import Any
 
 import numpy as np
 
 from telasto.sim.engine import eii
+from telasto.sim.vehicle.bound_model import BoundModel
+from telasto.sim.vehicle.profile import NUMPY_OPS, profile_height_m, profile_slope
 from telasto.sim_contract.rig import ContactParams
 from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
-
-if TYPE_CHECKING:
-    from telasto.sim.vehicle.model import VehicleModel
-
-NUMPY_OPS = SimpleNamespace(min=np.minimum, max=np.maximum, abs=np.abs, sign=np.sign, sqrt=np.sqrt, where=np.where)
-
-
-def profile_height_m(profile: tuple[tuple[float, float], ...], x: Any, ops: Any) -> Any:
-    """Height (m) of a piecewise-linear profile [(x_m, z_m), ...] at ``x``, held at its ends (as ``np.interp``)."""
-    pts = sorted(profile)
-    z: Any = pts[0][1] + 0.0 * x
-    for (x0, z0), (x1, z1) in zip(pts, pts[1:], strict=False):
-        if x1 > x0:
-            z = z + (z1 - z0) / (x1 - x0) * (ops.min(ops.max(x, x0), x1) - x0)
-    return z
-
-
-def profile_slope(profile: tuple[tuple[float, float], ...], x: Any) -> Any:
-    """dz/dx of the profile at ``x`` (0 beyond its ends; the left interval's slope at a kink)."""
-    pts = sorted(profile)
-    slope: Any = 0.0 * x
-    for (x0, z0), (x1, z1) in zip(pts, pts[1:], strict=False):
-        if x1 > x0:
-            slope = slope + (z1 - z0) / (x1 - x0) * ((x > x0) * (x <= x1))
-    return slope
 
 
 def _step01(r: Any) -> Any:
@@ -142,7 +119,7 @@ class RoadGround:
         self._reference = np.zeros((len(bottoms), 3))
         self._front_ref = np.zeros(2)
 
-    def bind(self, model: VehicleModel) -> None:
+    def bind(self, model: BoundModel) -> None:
         """Take the state indices after the system is assembled."""
         self._mbs = model.mbs
         self._seg0 = model.mbs.GetNodeODE2Index(model.segment_nodes[0])
