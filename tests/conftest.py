@@ -162,11 +162,9 @@ def seeded_session(seeded_engine: Engine) -> Iterator[Session]:
 
 def _client_on(engine: Engine) -> Iterator[object]:
     from fastapi.testclient import TestClient
-    from telasto.api.app import create_app
-    from telasto.api.deps import get_engine
+    from testkit.app import app_on
 
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: engine
+    app = app_on(engine)
     yield TestClient(app)
     app.dependency_overrides.clear()
 

@@ -9,12 +9,11 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
 from telasto.auth import service
 from telasto.auth.constants import SESSION_COOKIE
 from telasto.cli import main as cli_main
 from telasto.config import get_settings
+from testkit.app import app_on
 
 from .world import World, build_world
 
@@ -85,9 +84,7 @@ def test_bearer_requests_are_exempt_from_the_origin_check(world: World) -> None:
 
 def test_embedded_mode_refuses_writes_from_another_site(seeded_engine: Engine) -> None:
     """No log-in on a local server, so any page could post to it: the Origin check is its only guard."""
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_engine
-    client = TestClient(app)
+    client = TestClient(app_on(seeded_engine))
     check = {"name": "s", "base": {"assembly": "thesis-sled-type1"}, "speeds_kmh": [20]}
     assert client.post("/api/studies/check", json=check, headers={"Origin": "http://evil.example"}).status_code == 403
     assert client.post("/api/studies/check", json=check).status_code == 200  # a script or the CLI: no Origin

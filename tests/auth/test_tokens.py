@@ -8,12 +8,11 @@ from pathlib import Path
 import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
 from telasto.auth import service
 from telasto.auth.constants import SESSION_COOKIE
 from telasto.cli import main as cli_main
 from telasto.db.models_auth import ApiToken
+from testkit.app import app_on
 
 from .world import World
 
@@ -94,9 +93,7 @@ def test_login_with_a_token_and_with_a_revoked_one(world: World) -> None:
 
 
 def test_embedded_mode_needs_no_login_and_names_the_local_user(seeded_engine: Engine) -> None:
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_engine
-    client = TestClient(app)
+    client = TestClient(app_on(seeded_engine))
     assert client.get("/api/auth/me").json()["name"] == "local"
     assert client.get("/api/auth/me").json()["team_mode"] is False
     assert client.get("/api/materials").status_code == 200
@@ -104,8 +101,7 @@ def test_embedded_mode_needs_no_login_and_names_the_local_user(seeded_engine: En
 
 def test_an_embedded_server_reached_on_a_network_address_asks_for_a_login(seeded_engine: Engine) -> None:
     """A mistaken non-loopback bind (``telasto serve --host 0.0.0.0``) must not open the workbench."""
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_engine
+    app = app_on(seeded_engine)
     remote = TestClient(app, base_url="http://192.0.2.10", follow_redirects=False)
     assert remote.get("/api/materials").status_code == 401
     assert remote.get("/").status_code == 303

@@ -13,6 +13,7 @@ from typing import Any
 
 import pytest
 from telasto.errors import describe
+from testkit.app import app_on
 
 TOO_BIG = [2**31, 2**63]
 
@@ -21,12 +22,7 @@ TOO_BIG = [2**31, 2**63]
 def sqlite_client(seeded_sqlite_engine: Any) -> Iterator[Any]:
     """An API client on the seeded SQLite database (for checks whose cause is not the database)."""
     from fastapi.testclient import TestClient
-    from telasto.api.app import create_app
-    from telasto.api.deps import get_engine
-
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_sqlite_engine
-    yield TestClient(app)
+    yield TestClient(app_on(seeded_sqlite_engine))
 
 
 def _refused(response: Any, location: str, field: str) -> None:

@@ -16,6 +16,7 @@ from telasto.api.routers.study_examples import get_examples_dir
 from telasto.cli import main
 from telasto.config import get_settings
 from telasto_jobs.storage import LocalResultStore
+from testkit.app import app_on
 
 HOSTILE = [
     "../../../../etc/passwd",
@@ -55,13 +56,7 @@ def examples_dir(tmp_path: Path) -> Path:
 @pytest.fixture
 def api(seeded_sqlite_engine: Any, examples_dir: Path) -> Any:
     from fastapi.testclient import TestClient
-    from telasto.api.app import create_app
-    from telasto.api.deps import get_engine
-
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_sqlite_engine
-    app.dependency_overrides[get_examples_dir] = lambda: examples_dir
-    return TestClient(app)
+    return TestClient(app_on(seeded_sqlite_engine, overrides={get_examples_dir: lambda: examples_dir}))
 
 
 @pytest.mark.parametrize("name", HOSTILE, ids=lambda n: repr(n)[:24])

@@ -12,15 +12,11 @@ import pytest
 import yaml
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
-from telasto.api.routers.studies import get_queue
-from telasto.config import Settings
 from telasto.db.session import session_factory
 from telasto.errors import describe
 from telasto.library.seed import ensure_seeded
 from telasto_jobs import interface
-from telasto_jobs.queue import make_queue
+from testkit.app import app_on
 from testkit.stand_in import run_jobs
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "studies" / "thesis-sled.yaml"
@@ -37,9 +33,7 @@ SMALL = {
 def api(engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
     with session_factory(engine)() as session:
         ensure_seeded(session)
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: engine
-    app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=tmp_path))
+    app = app_on(engine, queue_dir=tmp_path)
     yield TestClient(app), engine
     app.dependency_overrides.clear()
 

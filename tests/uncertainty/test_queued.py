@@ -10,14 +10,10 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
-from telasto.api.routers.studies import get_queue
-from telasto.config import Settings
 from telasto.db.session import session_factory
 from telasto.errors import describe
-from telasto_jobs.queue import make_queue
 from telasto_jobs.worker import execute_job
+from testkit.app import app_on
 from testkit.stand_in import FAST, linear_runner
 
 BEARING = "subsystems.rear_suspension.parameters.wheel_bearing_torque_nm"
@@ -28,9 +24,7 @@ BODY = {"assembly": "thesis-sled-type1", "speeds_kmh": [10, 25], "samples": 4, "
 
 @pytest.fixture
 def api(seeded_engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_engine
-    app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=tmp_path))
+    app = app_on(seeded_engine, queue_dir=tmp_path)
     yield TestClient(app), seeded_engine
     app.dependency_overrides.clear()
 

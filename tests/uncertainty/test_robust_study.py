@@ -9,14 +9,10 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
-from telasto.api.routers.studies import get_queue
-from telasto.config import Settings
 from telasto.db.models_jobs import Job
 from telasto.db.session import session_factory
-from telasto_jobs.queue import make_queue
 from telasto_jobs.worker import execute_job
+from testkit.app import app_on
 from testkit.stand_in import FAST, linear_runner
 
 STUDY = {
@@ -34,9 +30,7 @@ STUDY = {
 
 @pytest.fixture
 def api(seeded_sqlite_engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_sqlite_engine
-    app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=tmp_path))
+    app = app_on(seeded_sqlite_engine, queue_dir=tmp_path)
     yield TestClient(app), seeded_sqlite_engine
     app.dependency_overrides.clear()
 

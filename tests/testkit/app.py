@@ -1,0 +1,32 @@
+"""The one app factory of the tests: the real telasto app on a given database (``create_app``; constructing it
+runs no start-up hooks, so no worker, reaper or viewer starts)."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from pathlib import Path
+from typing import Any
+
+from fastapi import FastAPI
+from sqlalchemy import Engine
+from telasto.api.app import create_app
+from telasto.api.deps import get_engine
+from telasto.api.routers.studies import get_queue
+from telasto.config import Settings
+from telasto_jobs.queue import make_queue
+
+
+def app_on(
+    engine: Engine | None = None,
+    queue_dir: Path | None = None,
+    overrides: dict[Callable[..., Any], Callable[..., Any]] | None = None,
+) -> FastAPI:
+    """The app whose database is ``engine``; with ``queue_dir`` its job queue is an embedded (SQLite) one in that
+    folder that nothing consumes (the tests run the jobs themselves); ``overrides``: further dependencies."""
+    app = create_app()
+    if engine is not None:
+        app.dependency_overrides[get_engine] = lambda: engine
+    if queue_dir is not None:
+        app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=queue_dir))
+    app.dependency_overrides.update(overrides or {})
+    return app
