@@ -38,8 +38,7 @@ BAD_CSV = "time_s,speed_kmh,torque_nm\n0.0,25,4.1\n0.1,25,4.2\n0.05,25,4.3\n"  #
 
 
 def _create(served: Served, spec: dict[str, Any]) -> dict[str, Any]:
-    if httpx.get(f"{served.url}/api/studies", timeout=10).status_code == 404:
-        pytest.skip("/api/studies is not served yet")
+    assert httpx.get(f"{served.url}/api/studies", timeout=10).status_code != 404, "/api/studies is not served"
     created = httpx.post(f"{served.url}/api/studies", json=spec, timeout=120)
     assert created.status_code == 201, created.text
     view: dict[str, Any] = created.json()
@@ -252,8 +251,8 @@ EXTEND_YAML = "variants:\n  - name: teeth-7\n    changes: {sprocket.teeth: 7}\n"
 
 def test_a_study_is_created_and_extended_from_the_browser(served: Served) -> None:
     """Example loaded and checked, a bad spec refused, a tiny one confirmed, created, opened and extended."""
-    if httpx.get(f"{served.url}/api/studies/examples", timeout=10).status_code != 200:
-        pytest.skip("/api/studies/examples is not served yet")
+    examples = httpx.get(f"{served.url}/api/studies/examples", timeout=10)
+    assert examples.status_code == 200, f"/api/studies/examples is not served: {examples.status_code}"
     with chromium() as browser:
         page = _new_page(browser)
         page.goto(f"{served.url}/studies")

@@ -1,7 +1,7 @@
 """End to end: a real ``telasto serve`` (temp storage, free ports) driven by the Debian chromium.
 
 Library -> short type-1 run -> its progress reaches the end -> its 3D view shows the track -> two runs
-compared. Screenshots go to test-artifacts/. A part that has not landed makes its test skip, naming it.
+compared. Screenshots go to test-artifacts/. A page or route that is missing fails its test, naming it.
 """
 
 from __future__ import annotations
@@ -38,8 +38,6 @@ def _wait_healthy(url: str, process: subprocess.Popen[bytes], log: Path) -> None
     while time.monotonic() < deadline:
         if process.poll() is not None:
             tail = log.read_text(errors="replace")[-1500:]
-            if "invalid choice: 'serve'" in tail:
-                pytest.skip("`telasto serve` is not there yet (lead's CLI)")
             pytest.fail(f"telasto serve exited with {process.returncode}:\n{tail}")
         try:
             if httpx.get(f"{url}/api/health", timeout=2).status_code == 200:
@@ -77,8 +75,7 @@ def served(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Served]:
 
 def _require_api(served: Served, path: str, part: str) -> None:
     response = httpx.get(f"{served.url}{path}", timeout=10)
-    if response.status_code == 404 and "Not Found" in response.text:
-        pytest.skip(f"{path} is not served yet ({part})")
+    assert response.status_code != 404, f"{path} is not served ({part}): {response.text[:200]}"
 
 
 def _wait_finished(served: Served, job_id: str) -> dict:
