@@ -15,8 +15,10 @@ import numpy as np
 
 from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
+from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
 from telasto.sim.vehicle.profile import NUMPY_OPS
 from telasto.sim.vehicle.road import RoadGround
+from telasto.sim.wrapper import rail_direction
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
 LOAD_NAMES = ("skis:compaction", "skis:friction", "skis:normal", "belly", "aero", "towing")
@@ -71,8 +73,6 @@ class _RowMaker:
 
 def _line_rows(rig: VehicleRig, row: _RowMaker) -> list[list[float]]:
     """The spring-dampers (by name), the straps and the linkage and front stops (``stops``)."""
-    from telasto.sim.vehicle.model import FRONT_STOP_LEVER_M
-
     lines = []
     for f in rig.forces:
         damper = f.kind == "spring_damper"
@@ -93,8 +93,6 @@ def _line_rows(rig: VehicleRig, row: _RowMaker) -> list[list[float]]:
 
 def build_rows(model: Any) -> AuditRows:
     """Rows of the linkage bushings, the spring-dampers and stops, the front slider and the tensioner spring."""
-    from telasto.sim.vehicle.model import JOINT_STIFFNESS_N_PER_M, effective_mass_kg
-
     rig: VehicleRig = model.rig
     row = _RowMaker(model)
     idx, cms = row.idx, row.cms
@@ -128,8 +126,6 @@ def _front_slider(rig: VehicleRig, idx: dict[str, int], cms: dict[str, np.ndarra
 
 def _tensioner_spring(model: Any, idx: dict[str, int], cms: dict[str, np.ndarray]) -> list[list[float]]:
     """The tensioner's spring for the stored energy only (its damper is the element's ``tensioner`` slot)."""
-    from telasto.sim.wrapper import rail_direction
-
     rig: VehicleRig = model.rig
     ts = rig.track_system
     carrier = dict(rig.wheel_bodies)

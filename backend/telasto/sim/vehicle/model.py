@@ -36,6 +36,7 @@ from telasto.sim.model import (
 from telasto.sim.track_element import Holders, TrackElement, add_track_element
 from telasto.sim.vehicle.contacts import add_vehicle_contact
 from telasto.sim.vehicle.ground import SnowGround
+from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
 from telasto.sim.vehicle.limits import OneSidedSprings
 from telasto.sim.vehicle.losses import vehicle_bearings
 from telasto.sim.vehicle.placement import Placement, place_on_ground
@@ -44,7 +45,6 @@ from telasto.sim.wrapper import TrackWrap, rail_direction, wrap_track
 from telasto.sim_contract.settings import SimSettings
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
-JOINT_STIFFNESS_N_PER_M = BEARING_STIFFNESS_N_PER_M  # revolute joints as stiff as the axle bearings
 TRAVEL_MARGIN_M = 10.0  # road and search box reach this far beyond the distance the run can cover
 
 
@@ -123,17 +123,6 @@ class _Builder:
                 markerNumbers=[a, b], stiffness=[k, k, 0.0], damping=[c, c, 0.0]
             )
         )
-
-
-def effective_mass_kg(rig: VehicleRig, name: str, at: tuple[float, float]) -> float:
-    """The inertia a joint at ``at`` feels from body ``name``: min(m, I / r^2), r from the body's cm.
-
-    Why: a joint off the cm of a light link (swings, pull truss) drives its rotation, whose effective mass
-    is I / r^2; the bushing damping must be sized on it or the explicit step goes unstable.
-    """
-    body = rig.body(name)
-    r2 = float(np.sum((np.asarray(at) - np.asarray(body.cm)) ** 2))
-    return body.mass_kg if r2 < 1e-12 else min(body.mass_kg, body.inertia_kgm2 / r2)
 
 
 def vehicle_step_s(rig: VehicleRig, settings: SimSettings) -> float:
@@ -365,7 +354,6 @@ def _add_front(mbs: Any, rig: VehicleRig, b: _Builder) -> Any:
     return marker
 
 
-FRONT_STOP_LEVER_M = 0.5  # the front stops act between the ski centre and a chassis point this far above it
 
 
 def _add_stops(rig: VehicleRig, b: _Builder, one_sided: OneSidedSprings) -> dict[str, Any]:
