@@ -41,6 +41,12 @@ RULES: dict[str, tuple[str, ...]] = {
     "telasto_jobs": ("telasto.api", "telasto.cli", "telasto.viewer", "telasto.library", "telasto.sim",
                      "telasto.studies"),  # fmt: skip
     "telasto.viewer": ("telasto.cli", "telasto.api", "telasto.db"),
+    # the leaves several layers share import nothing of telasto (the soil: pydantic only)
+    **{leaf: ("telasto", "telasto_jobs", "sqlalchemy", *WEB) for leaf in ("telasto.auth.constants",
+       "telasto.cli.errors", "telasto.terra.soil")},  # fmt: skip
+    # the road profile and the placement are numpy geometry: the viewer places a vehicle without the solver
+    **{leaf: ("exudyn", "numba", "telasto.sim.engine") for leaf in ("telasto.sim.vehicle.profile",
+       "telasto.sim.vehicle.placement", "telasto.sim.wrapper", "telasto.sim.wrap_path")},  # fmt: skip
 }
 
 # (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
@@ -108,14 +114,24 @@ WITHOUT_SOLVER = ("telasto.sim_contract.rig", "telasto.sim_contract.vehicle_rig"
                   "telasto.library.to_rig", "telasto.library.to_vehicle", "telasto_jobs.interface")  # fmt: skip
 
 
-def test_the_contract_and_the_library_load_neither_exudyn_nor_numba() -> None:
-    """In a fresh interpreter (this one has loaded the solver long ago): import them, then list what came along."""
-    script = "import sys\n" + "".join(f"import {m}\n" for m in WITHOUT_SOLVER)
-    script += "print(sorted(m for m in ('exudyn', 'numba', 'telasto.sim') if m in sys.modules))"
+def _loaded_after_importing(modules: tuple[str, ...], watched: tuple[str, ...]) -> list[str]:
+    """Which of ``watched`` a fresh interpreter holds after importing ``modules`` (this one loaded the solver)."""
+    script = "import sys\n" + "".join(f"import {m}\n" for m in modules)
+    script += f"print(sorted(m for m in {watched!r} if m in sys.modules))"
     env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.parent) for p in PACKAGES.values())}
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=120)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.strip() == "[]"
+    return list(ast.literal_eval(done.stdout.strip()))
+
+
+def test_the_contract_and_the_library_load_neither_exudyn_nor_numba() -> None:
+    assert _loaded_after_importing(WITHOUT_SOLVER, ("exudyn", "numba", "telasto.sim")) == []
+
+
+def test_the_viewer_and_the_vehicle_placement_load_no_solver() -> None:
+    """The 3D view draws rigs and places a vehicle on its ground; the solver loads only where a model is built."""
+    modules = ("telasto.viewer.session", "telasto.sim.vehicle.placement", "telasto.sim.wrapper")
+    assert _loaded_after_importing(modules, ("exudyn", "numba")) == []
 
 
 def test_the_solver_is_selected_when_a_model_module_loads() -> None:
