@@ -54,7 +54,7 @@ def _rigs(samples: int) -> list[tuple[str, Any]]:
 def _simulate(job: tuple[str, Any, float]) -> dict[str, Any]:
     """One 9 s run from rest; each candidate judged on the first part of its series."""
     from telasto.sim.run import simulate
-    from telasto.sim.settings import SimSettings
+    from telasto.sim_contract.settings import SimSettings
     from telasto.uncertainty.steady import window_steadiness
 
     name, rig, speed = job
@@ -123,7 +123,7 @@ def _paired(rows: list[dict[str, Any]]) -> None:
 def _warm(job: tuple[str, Any, Any, float, float, float]) -> dict[str, Any]:
     """A variant's nominal run (9 s from rest) gives the state; the sample runs 9 s from rest and warm from it."""
     from telasto.sim.run import simulate, simulate_warm
-    from telasto.sim.settings import SimSettings
+    from telasto.sim_contract.settings import SimSettings
 
     name, nominal_rig, rig, speed, settle_s, average_s = job
     end, window = REFERENCE

@@ -9,6 +9,9 @@ a new violation appears and also when a known one is gone (so the list only shri
 from __future__ import annotations
 
 import ast
+import os
+import subprocess
+import sys
 from pathlib import Path
 
 import pytest
@@ -18,27 +21,36 @@ PACKAGES = {"telasto": ROOT / "backend" / "telasto", "telasto_jobs": ROOT / "job
 WEB = ("fastapi", "starlette", "uvicorn")
 DOMAIN = ("telasto.library", "telasto.studies", "telasto.auth", "telasto.terra", "telasto.sim")
 
-# layer (module prefix) -> imports it must not make (module prefixes)
-RULES: dict[str, tuple[str, ...]] = {
+# layer (module prefix) -> imports it must not make (module prefixes); HTTP lives under api/: no domain package
+# imports it (nor a web framework). A layer's own rules come on top of that.
+HTTP = ("telasto.api", "telasto.cli", *WEB)
+OWN: dict[str, tuple[str, ...]] = {
     # the simulation knows nothing of HTTP, the database, the queue, the design library or the viewer
-    "telasto.sim": ("telasto.api", "telasto.db", "telasto_jobs", "telasto.library", "telasto.studies",
-                    "telasto.auth", "telasto.viewer", "telasto.cli", "sqlalchemy", *WEB),  # fmt: skip
-    "telasto.terra": ("telasto.api", "telasto.db", "telasto_jobs", "telasto.viewer", "telasto.cli", *WEB),
-    # HTTP lives under api/: no domain package imports it (nor a web framework)
-    **{layer: ("telasto.api", "telasto.cli", *WEB) for layer in DOMAIN if layer not in ("telasto.sim",)},
+    "telasto.sim": ("telasto.db", "telasto_jobs", "telasto.library", "telasto.studies", "telasto.auth",
+                    "telasto.viewer", "sqlalchemy"),  # fmt: skip
+    # the design library resolves designs into the contract; it never reaches the solver
+    "telasto.library": ("telasto.sim", "exudyn", "numba"),
+    "telasto.terra": ("telasto.db", "telasto_jobs", "telasto.viewer"),
+}
+RULES: dict[str, tuple[str, ...]] = {
+    **{layer: (*HTTP, *OWN.get(layer, ())) for layer in DOMAIN},
+    # the simulation's contract is a leaf: no solver, no kernels, nothing of the simulation core or above
+    "telasto.sim_contract": ("exudyn", "numba", "telasto.sim", "telasto.library", "telasto.db", "telasto_jobs",
+                             "telasto.viewer", "sqlalchemy", *HTTP),  # fmt: skip
     # the queue layer is reached through its interface; it does not reach back into the web app or the CLI
     "telasto_jobs": ("telasto.api", "telasto.cli", "telasto.viewer", "telasto.library", "telasto.sim",
                      "telasto.studies"),  # fmt: skip
     "telasto.viewer": ("telasto.cli", "telasto.api", "telasto.db"),
+    # the leaves several layers share import nothing of telasto (the soil: pydantic only)
+    **{leaf: ("telasto", "telasto_jobs", "sqlalchemy", *WEB) for leaf in ("telasto.auth.constants",
+       "telasto.cli.errors", "telasto.terra.soil")},  # fmt: skip
+    # the road profile and the placement are numpy geometry: the viewer places a vehicle without the solver
+    **{leaf: ("exudyn", "numba", "telasto.sim.engine") for leaf in ("telasto.sim.vehicle.profile",
+       "telasto.sim.vehicle.placement", "telasto.sim.wrapper", "telasto.sim.wrap_path")},  # fmt: skip
 }
 
 # (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
 KNOWN: dict[tuple[str, str], str] = {
-    ("telasto.sim.calibrate", "telasto.library"): "the calibration driver belongs beside the library, not in sim",
-    ("telasto.library.routes", "telasto.api"): "the generic design-library router moves under api/routers",
-    ("telasto.library.routes", "fastapi"): "the generic design-library router moves under api/routers",
-    ("telasto.viewer.identity", "telasto.api"): "the identity header names move to a leaf module both import",
-    ("telasto.viewer.source", "telasto.db"): "the default project id moves to a leaf module (auth constants)",
     ("telasto_jobs.__main__", "telasto.cli"): "python -m telasto_jobs delegates to `telasto worker`: keep or drop",
     ("telasto_jobs.resolve", "telasto.library"): "the assembly resolver is injected by telasto, as the runner",
     ("telasto_jobs.runner", "telasto.sim"): "the simulation runner is injected by telasto (issue 19, item 4)",
@@ -94,6 +106,46 @@ def test_no_new_forbidden_import() -> None:
 def test_known_violations_still_exist_so_the_list_only_shrinks() -> None:
     gone = sorted(set(KNOWN) - violations())
     assert not gone, "fixed, remove from KNOWN: " + ", ".join(f"{m} -> {p}" for m, p in gone)
+
+
+# what a server without the simulation's solver imports (telasto_jobs.interface validates settings with the leaf)
+WITHOUT_SOLVER = ("telasto.sim_contract.rig", "telasto.sim_contract.vehicle_rig", "telasto.sim_contract.settings",
+                  "telasto.sim_contract.results", "telasto.sim_contract.pitch", "telasto.library.service",
+                  "telasto.library.to_rig", "telasto.library.to_vehicle", "telasto_jobs.interface")  # fmt: skip
+
+
+def _loaded_after_importing(modules: tuple[str, ...], watched: tuple[str, ...]) -> list[str]:
+    """Which of ``watched`` a fresh interpreter holds after importing ``modules`` (this one loaded the solver)."""
+    script = "import sys\n" + "".join(f"import {m}\n" for m in modules)
+    script += f"print(sorted(m for m in {watched!r} if m in sys.modules))"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.parent) for p in PACKAGES.values())}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=120)
+    assert done.returncode == 0, done.stderr
+    return list(ast.literal_eval(done.stdout.strip()))
+
+
+def test_the_contract_and_the_library_load_neither_exudyn_nor_numba() -> None:
+    assert _loaded_after_importing(WITHOUT_SOLVER, ("exudyn", "numba", "telasto.sim")) == []
+
+
+def test_the_viewer_and_the_vehicle_placement_load_no_solver() -> None:
+    """The 3D view draws rigs and places a vehicle on its ground; the solver loads only where a model is built."""
+    modules = ("telasto.viewer.session", "telasto.sim.vehicle.placement", "telasto.sim.wrapper")
+    assert _loaded_after_importing(modules, ("exudyn", "numba")) == []
+
+
+def test_the_solver_is_selected_when_a_model_module_loads() -> None:
+    """Building needs ``telasto.sim.engine``: it loads Exudyn, and the fast module unless TELASTO_EXUDYN_FAST=0."""
+    script = "import sys, telasto.sim\nassert 'exudyn' not in sys.modules\nimport telasto.sim.model\n"
+    script += "from telasto.sim.engine import exudyn_module\nprint(exudyn_module())"
+    env = {**os.environ, "PYTHONPATH": os.pathsep.join(str(p.parent) for p in PACKAGES.values())}
+    cpu = Path("/proc/cpuinfo")
+    avx2 = cpu.exists() and "avx2" in cpu.read_text()
+    for fast, expected in (("0", "exudynCPP"), ("1", "exudynCPPfast" if avx2 else "exudynCPP")):
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                              env={**env, "TELASTO_EXUDYN_FAST": fast}, timeout=120)  # fmt: skip
+        assert done.returncode == 0, done.stderr
+        assert done.stdout == expected + "\n"  # Exudyn's announcement of its module is swallowed
 
 
 @pytest.mark.parametrize(

@@ -9,10 +9,11 @@ import numpy as np
 import pytest
 from telasto.cli.predict_cmds import resolve_design
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.rig import Type1Rig
-from telasto.sim.run import SimResult, simulate
-from telasto.sim.settings import SimSettings, WarmStartSpec
+from telasto.sim.run import simulate
 from telasto.sim.warm_start import WarmStartError, load_stored, state_key
+from telasto.sim_contract.results import SimResult
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings, WarmStartSpec
 
 SPEED_KMH = 25.0
 

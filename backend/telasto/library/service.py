@@ -20,7 +20,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from telasto.auth.access import READ, SYSTEM_SCOPE, WRITE, scope_of
-from telasto.db.models_auth import BUILTIN_PROJECT_ID
+from telasto.auth.constants import BUILTIN_PROJECT_ID
 from telasto.db.models_library import DesignItem, DesignReference, DesignRevision
 from telasto.library.canonical import content_hash, spec_to_dict
 from telasto.library.diff import diff_specs
@@ -34,8 +34,8 @@ from telasto.library.resolve import (
 )
 from telasto.library.specs import KIND_OF_TYPE, AssemblySpec, Spec, SubsystemSpec, TemplateBase, parse_spec
 from telasto.library.to_rig import rig_from_resolved
-from telasto.sim.rig import Type1Rig
-from telasto.sim.vehicle_rig import VehicleRig
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.vehicle_rig import VehicleRig
 
 KINDS = tuple(KIND_OF_TYPE.values())
 SEED_USER = "seed"  # telasto.library.seed.SEED_USER (that module imports this one)

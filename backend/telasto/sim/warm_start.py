@@ -15,34 +15,21 @@ import hashlib
 import json
 import os
 import tempfile
-from dataclasses import asdict, dataclass
+from dataclasses import asdict
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
+from telasto.sim.engine import exu
 from telasto.sim.model import BuiltModel
-from telasto.sim.rig import Type1Rig
-from telasto.sim.settings import SimSettings
+from telasto.sim_contract.results import WarmState
+from telasto.sim_contract.rig import Type1Rig
+from telasto.sim_contract.settings import SimSettings
 
 
 class WarmStartError(ValueError):
     """The stored state does not fit the rig or the speed (the message says which)."""
-
-
-@dataclass(frozen=True)
-class WarmState:
-    """A finished run's end: time (s), target speed (km/h), topology key and the state arrays."""
-
-    time_s: float
-    speed_kmh: float
-    topology: str
-    system_state: list[list[float]]
-    reference: list[float]  # the ODE2 reference coordinates the state's displacements are relative to
-    memory: list[Any] | None
-    clock: list[float] | None
-    controller_integral_rad: float
-    controller_torque_nm: float
 
 
 def topology_key(built: BuiltModel) -> str:
@@ -75,8 +62,6 @@ def capture(built: BuiltModel, controller: Any, time_s: float, speed_kmh: float)
 
 
 def _reference(built: BuiltModel) -> list[float]:
-    import exudyn as exu
-
     data = built.mbs.systemData
     return [float(v) for v in data.GetODE2Coordinates(configuration=exu.ConfigurationType.Reference)]
 
@@ -94,8 +79,6 @@ def check(built: BuiltModel, state: WarmState, settings: SimSettings) -> None:
 def load(built: BuiltModel, state: WarmState, recorder: Any) -> None:
     """Put the state into the built system as its initial configuration and into the recorder's controller;
     the recorder's sampling clocks continue from the state's time."""
-    import exudyn as exu
-
     parts = [list(part) for part in state.system_state]
     # the same positions in space: a sample's reference (its wrap) may differ from the stored run's
     shift = np.asarray(state.reference) - np.asarray(_reference(built))

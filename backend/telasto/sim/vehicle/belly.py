@@ -18,9 +18,9 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.vehicle_rig import Belly, VehicleRig
+from telasto.sim_contract.vehicle_rig import Belly, VehicleRig
 from telasto.terra import relations
-from telasto.terra.models import SoilParameters
+from telasto.terra.soil import SoilParameters
 
 CELL_M = 0.01  # belly cells along the skid plate
 REG_SPEED_M_S = 0.1  # sliding speed below which the shear is scaled down linearly (as the skis' drag)
@@ -88,7 +88,7 @@ class BellyContact:
     """The belly cells on the chassis and the force + moment load that carries their snow forces."""
 
     def __init__(self, mbs: Any, rig: VehicleRig, chassis_marker: Any) -> None:
-        import exudyn.itemInterface as eii  # noqa: N813 (the name Exudyn's examples use)
+        from telasto.sim.engine import eii
 
         assert rig.belly is not None
         self.belly = rig.belly
