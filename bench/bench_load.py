@@ -17,6 +17,7 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
 import os
 import platform
 import random
@@ -123,6 +124,24 @@ def running_jobs(team: Topology) -> list[int]:
     return [int(item["id"]) for item in answer.json()["items"]]
 
 
+def wait_for_progress(team: Topology, workers: int, timeout_s: float = 600.0) -> None:
+    """Until ``workers`` jobs are running with progress > 0: the simulations have started (model built, kernels
+    compiled) and stream events. Measuring before that counts the workers' start-up (no CPU load yet, no events:
+    every stream times out) as the load."""
+    team.start_api()
+    try:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            answer = httpx.get(f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers,
+                               timeout=60)  # fmt: skip
+            if sum(1 for item in answer.json()["items"] if item["progress"] > 0) >= workers:
+                return
+            time.sleep(1.0)
+        raise RuntimeError(f"the workers did not start simulating in {timeout_s:g} s")
+    finally:
+        team.stop_api()
+
+
 def busy_sampler(team: Topology, samples: list[int], stop: asyncio.Event) -> Any:
     async def sample() -> None:
         async with httpx.AsyncClient(base_url=team.base_url, headers=team.headers, timeout=30) as client:
@@ -180,10 +199,37 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
               f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples")  # fmt: skip
 
 
+def worker_tasks(team: Topology) -> list[int]:
+    """Every thread of the worker processes and of their children (Linux: niceness is per thread)."""
+    parents = {worker.pid for worker in team.workers}
+    pids = set(parents)
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            if ppid in parents:
+                pids.add(int(entry.name))
+    return [int(task.name) for pid in pids for task in Path(f"/proc/{pid}/task").glob("[0-9]*")]
+
+
+def set_worker_niceness(team: Topology, niceness: int) -> None:
+    """The workers run this checkout's code, shared by both codes' rounds; a baseline whose workers do not
+    lower their priority (before ``Settings.worker_nice``) gets its rounds with the workers back at that
+    niceness, so the pairing compares what each code would run."""
+    for task in worker_tasks(team):
+        with contextlib.suppress(ProcessLookupError, PermissionError):  # a thread that ended meanwhile
+            os.setpriority(os.PRIO_PROCESS, task, niceness)
+
+
 async def run_rounds(team: Topology, codes: dict[str, Path], args: argparse.Namespace) -> dict[str, Any]:
     results: dict[str, list[tuple[Recorder, list[int]]]] = {name: [] for name in codes}
+    own_niceness = os.getpriority(os.PRIO_PROCESS, team.workers[0].pid)  # what this checkout's workers chose
+    print(f"workers: nice {own_niceness} (current), {args.baseline_worker_nice} (baseline rounds)", flush=True)
     for round_index in range(args.rounds):
         for name, root in codes.items():
+            set_worker_niceness(team, own_niceness if name == "current" else args.baseline_worker_nice)
             team.code_root = root
             team.start_api()
             try:
@@ -200,6 +246,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=30.0)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--baseline", type=Path, help="another checkout's root (with backend/ and jobs/)")
+    parser.add_argument("--baseline-worker-nice", type=int, default=0,
+                        help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)")
     args = parser.parse_args()
     codes = {"current": REPO} if args.baseline is None else {"baseline": args.baseline, "current": REPO}
     postgres, redis = PrivatePostgres(), PrivateRedis(appendonly=False)
@@ -216,6 +264,7 @@ def main() -> None:
         team.stop_api()
         team.start_worker()
         team.start_worker()
+        wait_for_progress(team, workers=2)
         print_table(asyncio.run(run_rounds(team, codes, args)), args)
     finally:
         if "team" in locals():

@@ -52,6 +52,9 @@ class Settings(BaseSettings):
     port: int = Field(default=8000, ge=1, le=65535, description="HTTP port")
     viewer_port: int = Field(default=8080, ge=1, le=65535, description="port of the viser 3D view")
     worker_concurrency: int = Field(default=1, ge=1, le=64, description="simulation jobs run at once per worker")
+    worker_nice: int = Field(
+        default=10, ge=0, le=19, description="the worker lowers its CPU priority by this (os.nice): pages stay fast"
+    )
     embedded_worker: bool = Field(default=True, description="the server also starts a local worker (embedded mode)")
     viewer_enabled: bool = Field(default=True, description="the server also starts the viser 3D view")
     prepare_database: bool = Field(default=True, description="upgrade the schema and seed designs on start")

@@ -7,6 +7,7 @@ queue broker.
 from __future__ import annotations
 
 import logging
+import os
 from dataclasses import dataclass
 from functools import partial
 
@@ -28,6 +29,21 @@ class WorkerOptions:
     heartbeat_s: float = 0.5
     reaper_interval_s: float = 2.0
     orphan_grace_s: float = 30.0
+
+
+def lower_priority(increment: int) -> int:
+    """Lower this process's CPU priority by ``increment`` (``Settings.worker_nice``); returns the new niceness.
+
+    Simulations are batch work: on a machine shared with the API (embedded mode, a small team server) a
+    worker at nice 0 takes the cores from the pages, whose requests then queue behind two solver steps. At
+    nice 10 the kernel gives the API (and PostgreSQL) the CPU whenever they want it, and the simulations lose
+    only the time the API actually uses. Forked huey processes inherit it. 0 leaves the priority as it is.
+    """
+    if increment <= 0 or not hasattr(os, "nice"):
+        return os.nice(0) if hasattr(os, "nice") else 0
+    niceness = os.nice(increment)
+    LOG.info("telasto worker: CPU priority lowered by %d (nice %d)", increment, niceness)
+    return niceness
 
 
 def run_worker(settings: Settings, options: WorkerOptions, runner: Runner = simulate_runner) -> None:

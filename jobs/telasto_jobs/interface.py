@@ -234,13 +234,16 @@ def _project_condition(session: Session) -> Any:
     return Job.project_id.in_(readable) if readable is not None else Job.id.is_not(None)
 
 
-def stream_batch(session: Session, job_id: int, seq: int, limit: int = 500) -> tuple[str, int, int, list[JobEvent]]:
-    """One SSE poll: the job's state, its last seq and project, and its events after ``seq``. Two small
-    queries: the job row (with its rig) is not loaded. 404 as ``get``."""
+def stream_batch(
+    session: Session, job_id: int, seq: int, limit: int = 500
+) -> tuple[str, int, int, list[tuple[int, str, str]]]:
+    """One SSE poll: the job's state, its last seq and project, and its events after ``seq`` as (seq, kind,
+    JSON text of the data). Two small queries: the job row (with its rig) is not loaded. 404 as ``get``."""
     row = session.execute(select(Job.state, Job.event_seq, Job.project_id).where(Job.id == job_id)).first()
     if row is None or not scope_of(session).can(READ, row.project_id):
         raise JobNotFoundError(f"job {job_id} does not exist")
-    return str(row.state), int(row.event_seq), int(row.project_id), repository.events_after(session, job_id, seq, limit)
+    events = repository.event_texts_after(session, job_id, seq, limit)
+    return str(row.state), int(row.event_seq), int(row.project_id), events
 
 
 def events_after(session: Session, job_id: int, seq: int, limit: int = 500) -> list[JobEvent]:

@@ -11,7 +11,7 @@ from dataclasses import dataclass
 from datetime import datetime, timedelta
 from typing import Any
 
-from sqlalchemy import CursorResult, select, update
+from sqlalchemy import CursorResult, Text, cast, select, update
 from sqlalchemy.orm import Session
 from telasto.db.models_jobs import Job, JobEvent, JobResult
 
@@ -54,6 +54,20 @@ def events_after(session: Session, job_id: int, seq: int, limit: int = 500) -> l
         .limit(limit)
     )
     return list(session.execute(query).scalars())
+
+
+def event_texts_after(session: Session, job_id: int, seq: int, limit: int = 500) -> list[tuple[int, str, str]]:
+    """(seq, kind, data as its stored JSON text) of the job's events after ``seq``, in order.
+
+    For the event streams, which send the JSON as it is: no decode into Python objects and encode again (a
+    pose event is thousands of floats), and no ORM objects."""
+    query = (
+        select(JobEvent.seq, JobEvent.kind, cast(JobEvent.data, Text))
+        .where(JobEvent.job_id == job_id, JobEvent.seq > seq)
+        .order_by(JobEvent.seq)
+        .limit(limit)
+    )
+    return [(int(row[0]), str(row[1]), str(row[2])) for row in session.execute(query)]
 
 
 def claim(session: Session, job_id: int, owner: str, lease_s: float) -> Job | None:

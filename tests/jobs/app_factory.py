@@ -10,7 +10,6 @@ from typing import Any
 
 from fastapi import FastAPI
 from telasto.api.app import create_app
-from telasto.api.routers.jobs import get_resolver
 from telasto_jobs.resolve import ResolvedRun, library_resolver
 
 from .rigs import KNOWN_ASSEMBLIES, fake_resolver
@@ -24,5 +23,7 @@ def mixed_resolver(session: Any, assembly: str, revision: int | None) -> Resolve
 
 def create_test_app() -> FastAPI:
     app = create_app()
-    app.dependency_overrides[get_resolver] = lambda: mixed_resolver
+    # app.state, not app.dependency_overrides: with any override set FastAPI re-inspects every dependency on
+    # every request, which the load benchmark (this app) would measure instead of the app a team runs
+    app.state.job_resolver = mixed_resolver
     return app

@@ -35,6 +35,10 @@ from telasto.db.session import make_engine, session_factory
 USER_HEADER = "X-Telasto-User"
 SESSION_COOKIE = "telasto_session"
 BEARER = "bearer "
+# The API's PostgreSQL pool: a request holds up to three short sessions and anyio runs 40 sync handlers at
+# once; SQLAlchemy's default (5 kept, 10 more opened and closed again) made the server open a new PostgreSQL
+# connection (a backend process) for many requests under load. 20 kept, 20 more at the peak.
+API_POOL: dict[str, Any] = {"pool_size": 20, "max_overflow": 20}
 SAFE_METHODS = frozenset({"GET", "HEAD", "OPTIONS"})
 COMPUTE_ONLY_POSTS = frozenset({"/api/studies/check", "/api/validation"})  # answer a computation, store nothing
 
@@ -63,7 +67,8 @@ def engine_of(app: Any, settings: Settings) -> Engine:
             return overridden
     engine = getattr(app.state, "engine", None)
     if not isinstance(engine, Engine):
-        engine = make_engine(settings.resolved_database_url)
+        url = settings.resolved_database_url
+        engine = make_engine(url, **(API_POOL if url.startswith("postgresql") else {}))
         app.state.engine = engine
     return engine
 
@@ -91,26 +96,44 @@ def request_token(request: HTTPConnection) -> str | None:
 
 
 def resolve_principal(
-    connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
+    connection: HTTPConnection,
+    settings: Settings,
+    engine: Engine,
+    user_label: str | None = None,
+    session: Session | None = None,
 ) -> Principal | None:
-    """The principal of an HTTP request or websocket, or None (team mode without a live token)."""
+    """The principal of an HTTP request or websocket, or None (team mode without a live token); looked up in
+    ``session`` when given (the request's own), else in a short session of its own."""
     if not auth_required(connection, settings):
         return local_principal((user_label or "").strip()[:200] or LOCAL_USER)
     token = request_token(connection)
     if not token:
         return None
-    with session_factory(engine)() as session:
+    if session is not None:
         return auth_service.principal_for_token(session, token)
+    with session_factory(engine)() as own:
+        return auth_service.principal_for_token(own, token)
+
+
+def get_request_session(engine: EngineDep) -> Iterator[Session]:
+    """The request's one database session: the principal's look-up, the scope's and the handler's work share
+    it (one pooled connection, one pre-ping), instead of a session each."""
+    with session_factory(engine)() as session:
+        yield session
+
+
+RequestSession = Annotated[Session, Depends(get_request_session)]
 
 
 def get_principal(
     request: Request,
     settings: SettingsDep,
     engine: EngineDep,
+    session: RequestSession,
     x_telasto_user: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
 ) -> Principal:
     """Who is asking; 401 in team mode without a live token."""
-    principal = resolve_principal(request, settings, engine, x_telasto_user)
+    principal = resolve_principal(request, settings, engine, x_telasto_user, session=session)
     if principal is None:
         detail = "authentication: a valid API token is required (Authorization: Bearer <token>, or log in)"
         raise HTTPException(401, detail=detail, headers={"WWW-Authenticate": "Bearer"})
@@ -133,13 +156,12 @@ ProjectQuery = Annotated[
 ]
 
 
-def get_session(engine: EngineDep, principal: PrincipalDep, project: ProjectQuery = None) -> Iterator[Session]:
-    """A session per request, bound to the request's scope (principal + project); services commit and filter
-    by that scope, anything left open is rolled back here."""
-    with session_factory(engine)() as session:
-        bind_scope(session, auth_service.scope_for(session, principal, project))
-        session.rollback()  # the scope look-up must not hold a transaction open for the whole request
-        yield session
+def get_session(session: RequestSession, principal: PrincipalDep, project: ProjectQuery = None) -> Session:
+    """The request's session, bound to its scope (principal + project); services commit and filter by that
+    scope, anything left open is rolled back when the request's session closes."""
+    bind_scope(session, auth_service.scope_for(session, principal, project))
+    session.rollback()  # the look-ups must not hold a transaction open for the whole request
+    return session
 
 
 SessionDep = Annotated[Session, Depends(get_session)]

@@ -34,6 +34,16 @@ def sse_frame(seq: int, kind: str, data: dict[str, Any]) -> dict[str, Any]:
     return {"seq": seq, "kind": kind, "data": data, "text": f"id: {seq}\nevent: {kind}\ndata: {text}\n\n"}
 
 
+def sse_frame_from_text(seq: int, kind: str, data_text: str) -> dict[str, Any]:
+    """The same frame from the data's stored JSON text, spliced in as it is (the stored text is strict JSON:
+    the worker writes no NaN). Only a ``state`` event's data is parsed (the stream ends on a final state);
+    a text with a line break (SSE would split it) is encoded again."""
+    if kind == "state" or "\n" in data_text or "\r" in data_text:
+        return sse_frame(seq, kind, json.loads(data_text))
+    text = f'{{"seq": {seq}, "kind": {json.dumps(kind)}, "data": {data_text}}}'
+    return {"seq": seq, "kind": kind, "data": None, "text": f"id: {seq}\nevent: {kind}\ndata: {text}\n\n"}
+
+
 @dataclass(frozen=True)
 class Window:
     read_at: float
@@ -67,7 +77,7 @@ class LiveEvents:
 
     def _read(self, session: Session, job_id: int, seq: int, now: float) -> Window:
         state, last_seq, project_id, rows = interface.stream_batch(session, job_id, seq, BATCH_EVENTS)
-        frames = tuple(sse_frame(row.seq, row.kind, row.data) for row in rows)
+        frames = tuple(sse_frame_from_text(event_seq, kind, text) for event_seq, kind, text in rows)
         window = Window(now, seq, state, last_seq, project_id, frames)
         with self._lock:
             self.reads += 1

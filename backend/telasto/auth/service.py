@@ -149,18 +149,23 @@ def revoke_token(
 
 
 def principal_for_token(session: Session, secret: str) -> Principal | None:
-    """The principal of a live token, or None (unknown or revoked)."""
+    """The principal of a live token, or None (unknown or revoked).
+
+    One query (token, user and every membership, outer-joined): it runs on every request and every second
+    of every open event stream, and each round trip to a busy database is what the request waits for."""
     if not secret or len(secret) > 200:
         return None
-    row = session.execute(
-        select(ApiToken, User)
+    rows = session.execute(
+        select(ApiToken.id, ApiToken.scope, User.id, User.name, ProjectMember.project_id, ProjectMember.role)
         .join(User, User.id == ApiToken.user_id)
+        .outerjoin(ProjectMember, ProjectMember.user_id == User.id)
         .where(ApiToken.token_hash == token_hash(secret), ApiToken.revoked_at.is_(None))
-    ).first()
-    if row is None:
+    ).all()
+    if not rows:
         return None
-    token, user = row
-    return principal_of(session, user, token.id, read_only=token.scope == "read")
+    token_id, scope, user_id, name = rows[0][:4]
+    roles = {row[4]: row[5] for row in rows if row[4] is not None}
+    return Principal(name=name, user_id=user_id, roles=roles, token_id=token_id, read_only=scope == "read")
 
 
 def principal_of(session: Session, user: User, token_id: int | None = None, read_only: bool = False) -> Principal:

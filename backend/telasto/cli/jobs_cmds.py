@@ -82,7 +82,7 @@ def _register_run(sub: Any) -> None:
 
 
 def cmd_worker(args: argparse.Namespace) -> int:
-    from telasto_jobs.consumer import WorkerOptions, run_worker
+    from telasto_jobs.consumer import WorkerOptions, lower_priority, run_worker
     from telasto_jobs.runner import load_callable, simulate_runner
 
     from telasto.cli import worker_health
@@ -100,6 +100,7 @@ def cmd_worker(args: argparse.Namespace) -> int:
     except (ValueError, ImportError) as exc:
         raise _error(f"--runner: {exc}") from exc
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
+    lower_priority(settings.worker_nice)
     options = WorkerOptions(
         concurrency=concurrency, lease_s=args.lease_seconds, reaper_interval_s=args.reaper_interval,
         orphan_grace_s=args.orphan_grace,

@@ -6,13 +6,17 @@ Thin: parse, call ``telasto_jobs.interface``, shape the answer. Queue errors bec
 from __future__ import annotations
 
 import asyncio
+import math
+import time
+import weakref
 from collections.abc import AsyncIterator
 from dataclasses import dataclass, replace
 from typing import Annotated, Any
 
+import anyio
+import anyio.to_thread
 import telasto_jobs.interface as interface
 from fastapi import APIRouter, Depends, Header, Query, Request
-from fastapi.concurrency import run_in_threadpool
 from fastapi.responses import Response, StreamingResponse
 from sqlalchemy.exc import DBAPIError, DisconnectionError
 from sqlalchemy.orm import Session, sessionmaker
@@ -63,9 +67,14 @@ def _queue(request: Request) -> JobQueue:
     return queue
 
 
-def get_resolver() -> Resolver:
-    """How an assembly name becomes a rig (a dependency, so tests and plugins can swap it)."""
-    return library_resolver
+def get_resolver(request: Request) -> Resolver:
+    """How an assembly name becomes a rig: ``app.state.job_resolver`` when an app sets one (plugins, the
+    team-mode test app), else the design library. Still a dependency, so in-process tests may override it.
+
+    Why not ``app.dependency_overrides`` for a served app: FastAPI rebuilds every dependency of every request
+    (signature inspection) while any override is set, which took ~40% of the API's event loop under load."""
+    resolver: Resolver = getattr(request.app.state, "job_resolver", None) or library_resolver
+    return resolver
 
 
 ResolverDep = Annotated[Resolver, Depends(get_resolver)]
@@ -141,22 +150,31 @@ def job_rig(job_id: IdPath, session: SessionDep) -> dict[str, Any]:
     return dict(interface.get(session, job_id).rig)
 
 
-@dataclass(frozen=True)
+ACCESS_RECHECK_S = 1.0  # a stream looks its token up again at most this often (revocation ends it within ~1 s)
+
+
+@dataclass
 class StreamAccess:
-    """Who reads a stream: the request's scope, and (team mode) its token, looked up again at every poll so
-    that a revoked token or a lost membership ends the stream at once."""
+    """Who reads a stream: the request's scope, and (team mode) its token, looked up again every
+    ``ACCESS_RECHECK_S`` so that a revoked token or a lost membership ends the stream within a second.
+
+    Not at every 0.2 s poll: twenty streams made that 100 token look-ups (two queries and a connection
+    checkout each) per second, most of the API's database work under load. One stream's polls run one after
+    the other, so the cached principal needs no lock."""
 
     scope: Scope
     token: str | None = None
+    checked_at: float = -math.inf
 
     def bind(self, session: Session) -> None:
-        scope = self.scope
-        if self.token is not None:
+        now = time.monotonic()
+        if self.token is not None and now - self.checked_at >= ACCESS_RECHECK_S:
             principal = auth_service.principal_for_token(session, self.token)
             if principal is None:
                 raise JobNotFoundError("the stream's token was revoked")
-            scope = replace(scope, principal=principal)
-        bind_scope(session, scope)
+            self.scope = replace(self.scope, principal=principal)
+            self.checked_at = now
+        bind_scope(session, self.scope)
 
 
 def _live_events(request: Request) -> LiveEvents:
@@ -166,6 +184,25 @@ def _live_events(request: Request) -> LiveEvents:
         state.telasto_live_events = LiveEvents(max_age_s=POLL_INTERVAL_S)
     live: LiveEvents = state.telasto_live_events
     return live
+
+
+STREAM_THREADS = 4
+_STREAM_LIMITERS: weakref.WeakKeyDictionary[asyncio.AbstractEventLoop, anyio.CapacityLimiter] = (
+    weakref.WeakKeyDictionary()
+)
+
+
+def _stream_limiter() -> anyio.CapacityLimiter:
+    """At most ``STREAM_THREADS`` stream polls in threads at once (per event loop; a limiter is bound to one).
+
+    Without it twenty streams' polls (catch-up reads of 500 events each when they open) took twenty of the 40
+    threads every request shares and contended with the event loop for the GIL: requests queued behind them.
+    Most polls are answered from the shared window, so four threads keep up."""
+    loop = asyncio.get_running_loop()
+    limiter = _STREAM_LIMITERS.get(loop)
+    if limiter is None:
+        limiter = _STREAM_LIMITERS[loop] = anyio.CapacityLimiter(STREAM_THREADS)
+    return limiter
 
 
 def _fetch_events(
@@ -189,7 +226,9 @@ async def _event_stream(
     seq, idle_s, outage_s = after, 0.0, 0.0
     while True:
         try:
-            events, exhausted = await run_in_threadpool(_fetch_events, live, sessions, access, job_id, seq)
+            events, exhausted = await anyio.to_thread.run_sync(
+                _fetch_events, live, sessions, access, job_id, seq, limiter=_stream_limiter()
+            )
         except JobError:  # the job is gone or no longer readable
             return
         except (DBAPIError, DisconnectionError) as exc:  # the database is away: wait for it, then go on
@@ -234,7 +273,8 @@ def job_events(
     headers = {"Cache-Control": "no-cache", "X-Accel-Buffering": "no"}
     # SSE streams open short sessions (one per poll) on the app's engine, not one for the whole stream; the
     # engine comes through the dependency so that overrides (tests, plugins) reach the stream too.
-    access = StreamAccess(scope_of(session), request_token(request) if principal.user_id is not None else None)
+    token = request_token(request) if principal.user_id is not None else None
+    access = StreamAccess(scope_of(session), token, checked_at=time.monotonic())  # get_principal just looked
     # Give the request's connection back now: a stream lasts minutes, and twenty of them must not hold the
     # pool (nor a connection a database restart kills under the open response).
     session.rollback()
