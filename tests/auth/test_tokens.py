@@ -129,3 +129,50 @@ def test_an_open_event_stream_ends_when_its_token_is_revoked(world: World) -> No
         started = time.monotonic()
         rest = list(lines)  # returns once the server ends the stream
     assert time.monotonic() - started < 5.0 and not [line for line in rest if line.startswith("data: ")]
+
+
+def test_the_one_token_query_gives_every_membership_and_none(world: World) -> None:
+    """``principal_for_token`` joins the memberships into its one query: a user with several, and one with none."""
+    owner = world.client("owner")
+    assert owner.post("/api/projects", json={"name": "p-extra"}).status_code == 201
+    loner = world.new_user()
+    with world.session() as session:
+        olga = service.get_user(session, "olga")
+        expected = service.principal_of(session, olga)
+        got = service.principal_for_token(session, world.tokens["owner"])
+        _, loner_secret = service.create_token(session, loner, "alone", scope="read")
+        alone = service.principal_for_token(session, loner_secret)
+        revoked = service.principal_for_token(session, world.tokens["revoked"])
+        olga_id = olga.id
+    assert got is not None and dict(got.roles) == dict(expected.roles) and len(got.roles) >= 2
+    assert (got.name, got.user_id, got.read_only) == ("olga", olga_id, False) and got.token_id is not None
+    assert alone is not None and alone.name == loner and dict(alone.roles) == {} and alone.read_only
+    assert revoked is None
+
+
+def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, monkeypatch: pytest.MonkeyPatch) -> None:
+    """StreamAccess re-checks the token every ACCESS_RECHECK_S, not at every 0.2 s poll; a revoked token ends it."""
+    from telasto.api.routers import jobs as jobs_router
+    from telasto.auth.access import SYSTEM_SCOPE, scope_of
+    from telasto_jobs.errors import JobNotFoundError
+
+    now = [1000.0]
+    monkeypatch.setattr(jobs_router.time, "monotonic", lambda: now[0])
+    looked: list[str] = []
+    real = service.principal_for_token
+    monkeypatch.setattr(service, "principal_for_token", lambda s, t: looked.append(t) or real(s, t))
+    with world.session() as session:
+        token, secret = service.create_token(session, "mia", "stream")
+    access = jobs_router.StreamAccess(SYSTEM_SCOPE, secret, checked_at=now[0])
+    with world.session() as session:
+        for _ in range(4):  # polls within the second: the principal from the request is used
+            now[0] += 0.2
+            access.bind(session)
+        assert looked == [] and scope_of(session).principal is SYSTEM_SCOPE.principal
+        now[0] += 0.2  # a second after the request's look-up
+        access.bind(session)
+        assert looked == [secret] and scope_of(session).principal.name == "mia"
+        service.revoke_token(session, token.id)
+        now[0] += jobs_router.ACCESS_RECHECK_S
+        with pytest.raises(JobNotFoundError):
+            access.bind(session)

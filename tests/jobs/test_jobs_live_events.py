@@ -80,3 +80,34 @@ def test_a_catch_up_read_is_not_shared(
         last = live.batch(session, job_id, 3)[1]
         assert [f["seq"] for f in live.batch(session, job_id, 3)[2]] == [4, 5, 6][: last - 3]
     assert live.reads == 3
+
+
+def test_a_frame_spliced_from_the_stored_text_is_the_encoded_frame(
+    sessions: sessionmaker[Session], queue: JobQueue
+) -> None:
+    """The streams send the data's stored JSON text as it is: the same JSON as decoding and encoding it again,
+    for every event of a finished run (progress, samples, poses and the final state)."""
+    import json
+
+    from telasto.api.live_events import sse_frame, sse_frame_from_text
+    from telasto_jobs import repository
+
+    job_id = finished_job(sessions, queue)
+    with sessions() as session:
+        decoded = {e.seq: e for e in interface.events_after(session, job_id, 0)}
+        texts = repository.event_texts_after(session, job_id, 0)
+    assert [seq for seq, _, _ in texts] == sorted(decoded) and {k for _, k, _ in texts} >= {"state", "poses"}
+    for seq, kind, text in texts:
+        spliced, encoded = sse_frame_from_text(seq, kind, text), sse_frame(seq, kind, decoded[seq].data)
+        head, _, body = spliced["text"].partition("data: ")
+        assert head == f"id: {seq}\nevent: {kind}\n" and body.endswith("\n\n") and "\n" not in body[:-2]
+        assert json.loads(body) == json.loads(encoded["text"].partition("data: ")[2])
+        assert (spliced["data"] == decoded[seq].data) if kind == "state" else spliced["data"] is None
+
+
+def test_a_stored_text_with_a_line_break_is_encoded_again() -> None:
+    """SSE splits data at line breaks: such a text (pretty-printed JSON) is decoded and encoded on one line."""
+    from telasto.api.live_events import sse_frame_from_text
+
+    frame = sse_frame_from_text(7, "progress", '{\n  "progress": 0.5\n}')
+    assert frame["text"] == 'id: 7\nevent: progress\ndata: {"seq": 7, "kind": "progress", "data": {"progress": 0.5}}\n\n'
