@@ -110,4 +110,5 @@ def test_a_stored_text_with_a_line_break_is_encoded_again() -> None:
     from telasto.api.live_events import sse_frame_from_text
 
     frame = sse_frame_from_text(7, "progress", '{\n  "progress": 0.5\n}')
-    assert frame["text"] == 'id: 7\nevent: progress\ndata: {"seq": 7, "kind": "progress", "data": {"progress": 0.5}}\n\n'
+    line = '{"seq": 7, "kind": "progress", "data": {"progress": 0.5}}'
+    assert frame["text"] == f"id: 7\nevent: progress\ndata: {line}\n\n"

@@ -48,10 +48,17 @@ def get_app_settings(request: HTTPConnection) -> Settings:
     return settings if isinstance(settings, Settings) else get_settings()
 
 
-SettingsDep = Annotated[Settings, Depends(get_app_settings)]
+async def app_settings(request: HTTPConnection) -> Settings:
+    # The cheap dependencies are ``async``: FastAPI runs a sync one in the thread pool, and each such hop
+    # waits for a thread and the GIL, milliseconds per request when twenty requests and streams are in flight.
+    return get_app_settings(request)
 
 
-def get_engine(request: Request, settings: SettingsDep) -> Engine:
+SettingsDep = Annotated[Settings, Depends(app_settings)]
+
+
+async def get_engine(request: Request, settings: SettingsDep) -> Engine:
+    """The app's engine (no I/O: made once, connections are opened by the sessions)."""
     return engine_of(request.app, settings)
 
 
@@ -160,14 +167,18 @@ def get_session(session: RequestSession, principal: PrincipalDep, project: Proje
     """The request's session, bound to its scope (principal + project); services commit and filter by that
     scope, anything left open is rolled back when the request's session closes."""
     bind_scope(session, auth_service.scope_for(session, principal, project))
-    session.rollback()  # the look-ups must not hold a transaction open for the whole request
+    if session.get_bind().dialect.name != "postgresql":
+        # SQLite: a read transaction held into the handler's first write cannot wait for the lock (the upgrade
+        # fails at once with "database is locked"). PostgreSQL (read committed) has no such upgrade, and
+        # keeping the connection saves a ROLLBACK, a pool checkout with its pre-ping and a BEGIN per request.
+        session.rollback()
     return session
 
 
 SessionDep = Annotated[Session, Depends(get_session)]
 
 
-def get_current_user(principal: PrincipalDep) -> str:
+async def get_current_user(principal: PrincipalDep) -> str:
     """The name recorded as author of revisions and submitter of jobs."""
     return principal.name
 

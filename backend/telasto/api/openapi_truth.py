@@ -22,9 +22,10 @@ from telasto.errors import DomainError, problem
 STORABLE_TEXT = "^[^\\u0000]*$"  # no NUL (api/limits.py; a lone surrogate is JSON-only and refused too)
 
 
-def refuse_unknown_query(request: Request) -> None:
+async def refuse_unknown_query(request: Request) -> None:
     """422 naming each query parameter the matched route does not declare (documented routes only: an HTML page
-    such as ``/login`` ignores a ``?project=`` or ``?next=`` its links carry, as the pages router does)."""
+    such as ``/login`` ignores a ``?project=`` or ``?next=`` its links carry, as the pages router does).
+    ``async``: no I/O, so no thread-pool hop per request."""
     route = request.scope.get("route")
     if not isinstance(route, APIRoute) or not route.include_in_schema or not request.query_params:
         return
