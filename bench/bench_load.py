@@ -2,9 +2,9 @@
 
 Each user loops over the library, runs, studies and run pages as the browser loads them (the HTML page, then
 the API calls its script makes), thinking 0.3-0.9 s between requests (seeded), and keeps one SSE stream of a
-running job open, like a run page does. Two ``telasto worker`` processes run the thesis sled (real Exudyn
-runs) the whole time. Everything runs on private PostgreSQL and Redis servers (``tests/faults/servers.py``)
-on 127.0.0.1: nothing else is touched.
+running job open, like a run page does (the streams run in a second client process, see follow_in_process).
+Two ``telasto worker`` processes run the thesis sled (real Exudyn runs) the whole time. Everything runs on
+private PostgreSQL and Redis servers (``tests/faults/servers.py``) on 127.0.0.1: nothing else is touched.
 
 ``--baseline DIR`` also runs the same load against an API started from another checkout of telasto (e.g.
 ``git archive <commit> backend jobs``), in alternating rounds on the same servers and workers, so that a
@@ -18,6 +18,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
+import multiprocessing
 import os
 import platform
 import random
@@ -26,6 +27,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -40,6 +42,10 @@ from jobs.topology import Topology  # noqa: E402
 from telasto.db.session import upgrade_database  # noqa: E402
 
 ASSEMBLY = "thesis-sled-type1"
+# Idle connections are dropped before uvicorn's 5 s keep-alive timeout: at httpx's default (also 5 s) a request
+# sent on a connection the server was closing at that moment failed with ReadError (1 in ~2000 reads, in either
+# code's rounds); a browser retries such a GET by itself, this client would count it as a failed request.
+KEEPALIVE_S = 2.0
 LONG_RUN = {"assembly": ASSEMBLY, "speed_kmh": 25.0, "end_time_s": 120.0, "reuse": False}
 
 
@@ -105,17 +111,48 @@ async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Reco
         rec.failures[f"sse: {type(exc).__name__}"] += 1
 
 
-async def load_round(team: Topology, users: int, seconds: float, job_ids: list[int], seed: int) -> Recorder:
+async def follow_all(
+    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+) -> Recorder:
     rec = Recorder()
     until = time.monotonic() + seconds
-    limits = httpx.Limits(max_connections=users * 2 + 4)
+    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
+    async with httpx.AsyncClient(base_url=base_url, headers=headers, timeout=30, limits=limits) as client:
+        await asyncio.gather(*(follow(client, job_ids[user % len(job_ids)], until, rec) for user in range(users)))
+    return rec
+
+
+def follow_in_process(
+    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+) -> tuple[dict[str, list[float]], dict[str, int], dict[str, int]]:
+    """The users' SSE streams, in a process of their own (latencies, errors, failures as plain dicts).
+
+    Why a process: in the users' process the streams' catch-up (megabytes of pose frames per stream when it
+    opens) kept its one event loop busy, and the page timers then counted that client-side parsing as the
+    server's latency. Each browser tab has its own; the server gets the same requests either way."""
+    rec = asyncio.run(follow_all(base_url, headers, job_ids, users, seconds))
+    return dict(rec.latencies), dict(rec.errors), dict(rec.failures)
+
+
+async def load_round(
+    team: Topology, users: int, seconds: float, job_ids: list[int], seed: int, streams: ProcessPoolExecutor
+) -> Recorder:
+    rec = Recorder()
+    following = asyncio.get_running_loop().run_in_executor(
+        streams, follow_in_process, team.base_url, team.headers, job_ids, users, seconds
+    )
+    until = time.monotonic() + seconds
+    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
     async with httpx.AsyncClient(base_url=team.base_url, headers=team.headers, timeout=30, limits=limits) as client:
-        tasks = []
-        for user in range(users):
-            rng = random.Random(seed * 1000 + user)
-            tasks.append(browse(client, rng, job_ids, until, rec))
-            tasks.append(follow(client, job_ids[user % len(job_ids)], until, rec))
+        tasks = [browse(client, random.Random(seed * 1000 + user), job_ids, until, rec) for user in range(users)]
         await asyncio.gather(*tasks)
+    latencies, errors, failures = await following
+    for name, values in latencies.items():
+        rec.latencies[name].extend(values)
+    for name, count in errors.items():
+        rec.errors[name] += count
+    for name, count in failures.items():
+        rec.failures[name] += count
     return rec
 
 
@@ -156,11 +193,13 @@ def busy_sampler(team: Topology, samples: list[int], stop: asyncio.Event) -> Any
     return sample()
 
 
-async def measured_round(team: Topology, args: argparse.Namespace, seed: int) -> tuple[Recorder, list[int]]:
+async def measured_round(
+    team: Topology, args: argparse.Namespace, seed: int, streams: ProcessPoolExecutor
+) -> tuple[Recorder, list[int]]:
     samples: list[int] = []
     stop = asyncio.Event()
     sampler = asyncio.create_task(busy_sampler(team, samples, stop))
-    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed)
+    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams)
     stop.set()
     await sampler
     return rec, samples
@@ -233,8 +272,11 @@ async def run_rounds(team: Topology, codes: dict[str, Path], args: argparse.Name
             team.code_root = root
             team.start_api()
             try:
-                await load_round(team, min(args.users, 4), 3.0, running_jobs(team) or [1], seed=99)  # warm-up
-                results[name].append(await measured_round(team, args, seed=round_index))
+                with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as streams:
+                    streams.submit(int).result()  # the streams' process is up (imports done) before the clock runs
+                    warm_up = min(args.users, 4), 3.0, running_jobs(team) or [1]
+                    await load_round(team, *warm_up, seed=99, streams=streams)
+                    results[name].append(await measured_round(team, args, round_index, streams))
             finally:
                 team.stop_api()
     return results
