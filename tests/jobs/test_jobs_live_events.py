@@ -77,9 +77,33 @@ def test_a_catch_up_read_is_not_shared(
     live = LiveEvents(max_age_s=60.0, clock=Clock())
     with sessions() as session:
         assert [f["seq"] for f in live.batch(session, job_id, 0)[2]] == [1, 2, 3]
-        last = live.batch(session, job_id, 3)[1]
-        assert [f["seq"] for f in live.batch(session, job_id, 3)[2]] == [4, 5, 6][: last - 3]
-    assert live.reads == 3
+        last = live.batch(session, job_id, 6)[1]  # the tip (a short batch): kept as the window
+        assert [f["seq"] for f in live.batch(session, job_id, 3)[2]] == [4, 5, 6]  # not from the tip window
+    assert live.reads == 3 and last > 6
+
+
+def test_streams_catching_up_together_share_each_full_batch(
+    sessions: sessionmaker[Session], queue: JobQueue, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Twenty pages opened at once read the same history batches: a full batch is read once for all of them
+    within CATCH_UP_AGE_S, then again; access is still checked per stream."""
+    import telasto.api.live_events as live_events
+
+    job_id = finished_job(sessions, queue)
+    monkeypatch.setattr(live_events, "BATCH_EVENTS", 3)
+    clock = Clock()
+    live = LiveEvents(max_age_s=0.2, clock=clock)
+    with sessions() as session:
+        for _ in range(5):
+            assert [f["seq"] for f in live.batch(session, job_id, 0)[2]] == [1, 2, 3]
+        assert live.reads == 1
+        bind_scope(session, Scope(Principal("stranger", roles={}), None, "default"))
+        with pytest.raises(JobNotFoundError):
+            live.batch(session, job_id, 0)
+    clock.now += live_events.CATCH_UP_AGE_S
+    with sessions() as session:
+        live.batch(session, job_id, 0)
+    assert live.reads == 2
 
 
 def test_a_frame_spliced_from_the_stored_text_is_the_encoded_frame(

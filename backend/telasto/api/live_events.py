@@ -3,9 +3,10 @@
 Twenty pages following the same run used to poll it twenty times every 0.2 s, each poll reading the events and
 encoding the (large) pose events to JSON again. ``LiveEvents`` keeps, per job, what the last poll read: the
 job's state, its last seq, its project and the events after the seq that poll started from, encoded once.
-Only a read that reached the newest event is kept. A stream asking for events after a seq inside that window,
-less than ``max_age_s`` after it was read, is answered from it; any other (a late client catching up, a stale
-window) reads the database itself.
+Only a read that reached the newest event is kept as the job's window. A stream asking for events after a seq
+inside that window, less than ``max_age_s`` after it was read, is answered from it. A full catch-up batch (a
+late client reading the history) is kept ``CATCH_UP_AGE_S`` for streams asking after the same seq; any other
+read goes to the database.
 Access stays per stream: the caller's session scope must be able to read the job's project.
 """
 
@@ -26,6 +27,10 @@ from telasto.auth.access import READ, scope_of
 
 EVICT_AFTER_S = 30.0
 BATCH_EVENTS = 500
+# Pages opened together (twenty at once in the load benchmark) each read a run's whole history from seq 0, in
+# the same batches: a full batch (events that never change) is kept this long for the others, at most this many.
+CATCH_UP_AGE_S = 5.0
+CATCH_UP_BATCHES = 32
 
 
 def sse_frame(seq: int, kind: str, data: dict[str, Any]) -> dict[str, Any]:
@@ -62,6 +67,7 @@ class LiveEvents:
         self.clock = clock
         self.reads = 0  # database reads made (the benchmark and the tests look at it)
         self._windows: dict[int, Window] = {}
+        self._catch_up: dict[tuple[int, int], Window] = {}  # full batches by (job, after): immutable events
         self._lock = threading.Lock()
 
     def batch(self, session: Session, job_id: int, seq: int) -> tuple[str, int, list[dict[str, Any]]]:
@@ -69,7 +75,10 @@ class LiveEvents:
         now = self.clock()
         with self._lock:
             window = self._windows.get(job_id)
-        if window is None or now - window.read_at >= self.max_age_s or seq < window.after:
+            if window is None or now - window.read_at >= self.max_age_s or seq < window.after:
+                window = self._catch_up.get((job_id, seq))
+                window = window if window is not None and now - window.read_at < CATCH_UP_AGE_S else None
+        if window is None:
             window = self._read(session, job_id, seq, now)
         elif not scope_of(session).can(READ, window.project_id):
             raise JobNotFoundError(f"job {job_id} does not exist")
@@ -83,6 +92,10 @@ class LiveEvents:
             self.reads += 1
             if len(rows) < BATCH_EVENTS:  # a catch-up read (more to come) is not the newest events: not kept
                 self._windows[job_id] = window
+            elif len(self._catch_up) < CATCH_UP_BATCHES:  # but it is the same for every stream asking after seq
+                self._catch_up[(job_id, seq)] = window
             for old in [key for key, item in self._windows.items() if now - item.read_at > EVICT_AFTER_S]:
                 del self._windows[old]
+            for stale in [key for key, item in self._catch_up.items() if now - item.read_at >= CATCH_UP_AGE_S]:
+                del self._catch_up[stale]
         return window
