@@ -2,9 +2,9 @@
 
 Each user loops over the library, runs, studies and run pages as the browser loads them (the HTML page, then
 the API calls its script makes), thinking 0.3-0.9 s between requests (seeded), and keeps one SSE stream of a
-running job open, like a run page does. Two ``telasto worker`` processes run the thesis sled (real Exudyn
-runs) the whole time. Everything runs on private PostgreSQL and Redis servers (``tests/faults/servers.py``)
-on 127.0.0.1: nothing else is touched.
+running job open, like a run page does (the streams run in a second client process, see follow_in_process).
+Two ``telasto worker`` processes run the thesis sled (real Exudyn runs) the whole time. Everything runs on
+private PostgreSQL and Redis servers (``tests/faults/servers.py``) on 127.0.0.1: nothing else is touched.
 
 ``--baseline DIR`` also runs the same load against an API started from another checkout of telasto (e.g.
 ``git archive <commit> backend jobs``), in alternating rounds on the same servers and workers, so that a
@@ -17,6 +17,8 @@ from __future__ import annotations
 
 import argparse
 import asyncio
+import contextlib
+import multiprocessing
 import os
 import platform
 import random
@@ -25,6 +27,7 @@ import sys
 import tempfile
 import time
 from collections import defaultdict
+from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -39,6 +42,10 @@ from jobs.topology import Topology  # noqa: E402
 from telasto.db.session import upgrade_database  # noqa: E402
 
 ASSEMBLY = "thesis-sled-type1"
+# Idle connections are dropped before uvicorn's 5 s keep-alive timeout: at httpx's default (also 5 s) a request
+# sent on a connection the server was closing at that moment failed with ReadError (1 in ~2000 reads, in either
+# code's rounds); a browser retries such a GET by itself, this client would count it as a failed request.
+KEEPALIVE_S = 2.0
 LONG_RUN = {"assembly": ASSEMBLY, "speed_kmh": 25.0, "end_time_s": 120.0, "reuse": False}
 
 
@@ -104,23 +111,72 @@ async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Reco
         rec.failures[f"sse: {type(exc).__name__}"] += 1
 
 
-async def load_round(team: Topology, users: int, seconds: float, job_ids: list[int], seed: int) -> Recorder:
+async def follow_all(
+    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+) -> Recorder:
     rec = Recorder()
     until = time.monotonic() + seconds
-    limits = httpx.Limits(max_connections=users * 2 + 4)
+    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
+    async with httpx.AsyncClient(base_url=base_url, headers=headers, timeout=30, limits=limits) as client:
+        await asyncio.gather(*(follow(client, job_ids[user % len(job_ids)], until, rec) for user in range(users)))
+    return rec
+
+
+def follow_in_process(
+    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+) -> tuple[dict[str, list[float]], dict[str, int], dict[str, int]]:
+    """The users' SSE streams, in a process of their own (latencies, errors, failures as plain dicts).
+
+    Why a process: in the users' process the streams' catch-up (megabytes of pose frames per stream when it
+    opens) kept its one event loop busy, and the page timers then counted that client-side parsing as the
+    server's latency. Each browser tab has its own; the server gets the same requests either way."""
+    rec = asyncio.run(follow_all(base_url, headers, job_ids, users, seconds))
+    return dict(rec.latencies), dict(rec.errors), dict(rec.failures)
+
+
+async def load_round(
+    team: Topology, users: int, seconds: float, job_ids: list[int], seed: int, streams: ProcessPoolExecutor
+) -> Recorder:
+    rec = Recorder()
+    following = asyncio.get_running_loop().run_in_executor(
+        streams, follow_in_process, team.base_url, team.headers, job_ids, users, seconds
+    )
+    until = time.monotonic() + seconds
+    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
     async with httpx.AsyncClient(base_url=team.base_url, headers=team.headers, timeout=30, limits=limits) as client:
-        tasks = []
-        for user in range(users):
-            rng = random.Random(seed * 1000 + user)
-            tasks.append(browse(client, rng, job_ids, until, rec))
-            tasks.append(follow(client, job_ids[user % len(job_ids)], until, rec))
+        tasks = [browse(client, random.Random(seed * 1000 + user), job_ids, until, rec) for user in range(users)]
         await asyncio.gather(*tasks)
+    latencies, errors, failures = await following
+    for name, values in latencies.items():
+        rec.latencies[name].extend(values)
+    for name, count in errors.items():
+        rec.errors[name] += count
+    for name, count in failures.items():
+        rec.failures[name] += count
     return rec
 
 
 def running_jobs(team: Topology) -> list[int]:
     answer = httpx.get(f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers, timeout=60)
     return [int(item["id"]) for item in answer.json()["items"]]
+
+
+def wait_for_progress(team: Topology, workers: int, timeout_s: float = 600.0) -> None:
+    """Until ``workers`` jobs are running with progress > 0: the simulations have started (model built, kernels
+    compiled) and stream events. Measuring before that counts the workers' start-up (no CPU load yet, no events:
+    every stream times out) as the load."""
+    team.start_api()
+    try:
+        deadline = time.monotonic() + timeout_s
+        while time.monotonic() < deadline:
+            answer = httpx.get(f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers,
+                               timeout=60)  # fmt: skip
+            if sum(1 for item in answer.json()["items"] if item["progress"] > 0) >= workers:
+                return
+            time.sleep(1.0)
+        raise RuntimeError(f"the workers did not start simulating in {timeout_s:g} s")
+    finally:
+        team.stop_api()
 
 
 def busy_sampler(team: Topology, samples: list[int], stop: asyncio.Event) -> Any:
@@ -137,11 +193,13 @@ def busy_sampler(team: Topology, samples: list[int], stop: asyncio.Event) -> Any
     return sample()
 
 
-async def measured_round(team: Topology, args: argparse.Namespace, seed: int) -> tuple[Recorder, list[int]]:
+async def measured_round(
+    team: Topology, args: argparse.Namespace, seed: int, streams: ProcessPoolExecutor
+) -> tuple[Recorder, list[int]]:
     samples: list[int] = []
     stop = asyncio.Event()
     sampler = asyncio.create_task(busy_sampler(team, samples, stop))
-    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed)
+    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams)
     stop.set()
     await sampler
     return rec, samples
@@ -180,15 +238,45 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
               f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples")  # fmt: skip
 
 
+def worker_tasks(team: Topology) -> list[int]:
+    """Every thread of the worker processes and of their children (Linux: niceness is per thread)."""
+    parents = {worker.pid for worker in team.workers}
+    pids = set(parents)
+    for entry in Path("/proc").iterdir():
+        if entry.name.isdigit():
+            try:
+                ppid = int((entry / "stat").read_text().rsplit(")", 1)[1].split()[1])
+            except (OSError, IndexError, ValueError):
+                continue
+            if ppid in parents:
+                pids.add(int(entry.name))
+    return [int(task.name) for pid in pids for task in Path(f"/proc/{pid}/task").glob("[0-9]*")]
+
+
+def set_worker_niceness(team: Topology, niceness: int) -> None:
+    """The workers run this checkout's code, shared by both codes' rounds; a baseline whose workers do not
+    lower their priority (before ``Settings.worker_nice``) gets its rounds with the workers back at that
+    niceness, so the pairing compares what each code would run."""
+    for task in worker_tasks(team):
+        with contextlib.suppress(ProcessLookupError, PermissionError):  # a thread that ended meanwhile
+            os.setpriority(os.PRIO_PROCESS, task, niceness)
+
+
 async def run_rounds(team: Topology, codes: dict[str, Path], args: argparse.Namespace) -> dict[str, Any]:
     results: dict[str, list[tuple[Recorder, list[int]]]] = {name: [] for name in codes}
+    own_niceness = os.getpriority(os.PRIO_PROCESS, team.workers[0].pid)  # what this checkout's workers chose
+    print(f"workers: nice {own_niceness} (current), {args.baseline_worker_nice} (baseline rounds)", flush=True)
     for round_index in range(args.rounds):
         for name, root in codes.items():
+            set_worker_niceness(team, own_niceness if name == "current" else args.baseline_worker_nice)
             team.code_root = root
             team.start_api()
             try:
-                await load_round(team, min(args.users, 4), 3.0, running_jobs(team) or [1], seed=99)  # warm-up
-                results[name].append(await measured_round(team, args, seed=round_index))
+                with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as streams:
+                    streams.submit(int).result()  # the streams' process is up (imports done) before the clock runs
+                    warm_up = min(args.users, 4), 3.0, running_jobs(team) or [1]
+                    await load_round(team, *warm_up, seed=99, streams=streams)
+                    results[name].append(await measured_round(team, args, round_index, streams))
             finally:
                 team.stop_api()
     return results
@@ -200,6 +288,8 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=30.0)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--baseline", type=Path, help="another checkout's root (with backend/ and jobs/)")
+    parser.add_argument("--baseline-worker-nice", type=int, default=0,
+                        help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)")
     args = parser.parse_args()
     codes = {"current": REPO} if args.baseline is None else {"baseline": args.baseline, "current": REPO}
     postgres, redis = PrivatePostgres(), PrivateRedis(appendonly=False)
@@ -216,6 +306,7 @@ def main() -> None:
         team.stop_api()
         team.start_worker()
         team.start_worker()
+        wait_for_progress(team, workers=2)
         print_table(asyncio.run(run_rounds(team, codes, args)), args)
     finally:
         if "team" in locals():
