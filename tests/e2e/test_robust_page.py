@@ -105,7 +105,15 @@ PREDICTION = {"id": 77, "stage": "running", "complete": True, "report": {
                              (80.0, 15.37, 16.35, 17.65))]}}  # fmt: skip
 
 
+STORED = {"id": 5, "name": "engine-side 40 km/h", "description": "", "sensor_side": "engine", "gear_ratio": 2.9,
+          "efficiency": 0.95, "n_samples": 3, "t_start_s": 6.0, "t_end_s": 9.0, "created_by": "local",
+          "created_at": "2026-12-18T00:00:00Z"}  # fmt: skip
+STORED_SERIES = {"time_s": [6.0, 7.5, 9.0], "speed_kmh": [39.5, 40.0, 40.5], "sprocket_torque_nm": [14.0, 14.2, 14.4]}
+
+
 def test_the_prediction_page_draws_the_band_and_the_measured_point(page_server: str) -> None:
+    """The band, its table, the calibration point, and a stored measurement picked from the list (its mean
+    speed and torque drawn as a second measured point, named under the plot)."""
     # a real (queued, never run) ensemble, so that its page is one the user may read; its report is the fixture
     body = {"assembly": "thesis-sled-type1", "speeds_kmh": [25], "samples": 1, "end_time_s": 1.0,
             "window_s": [0.5, 1.0]}  # fmt: skip
@@ -115,6 +123,9 @@ def test_the_prediction_page_draws_the_band_and_the_measured_point(page_server: 
     with chromium() as browser:
         page = _new_page(browser)
         page.route(f"**/api/ensembles/{ensemble_id}", _fulfil({**PREDICTION, "id": ensemble_id}))
+        listed, one = "/api/measurements?limit=200", "/api/measurements/5?series=true"
+        page.route(lambda url: url.endswith(listed), _fulfil({"items": [STORED], "total": 1}))
+        page.route(lambda url: url.endswith(one), _fulfil({**STORED, "series": STORED_SERIES}))
         page.goto(f"{page_server}/ensembles/{ensemble_id}")
         page.locator("#band-table tbody tr").nth(3).wait_for()
         assert "16.35 [15.37, 17.65]" in page.locator("#band-table tbody tr").nth(3).inner_text()
@@ -124,5 +135,12 @@ def test_the_prediction_page_draws_the_band_and_the_measured_point(page_server: 
             page.locator("#ensemble-png").click()
         path = download_info.value.path()
         assert path is not None and Path(path).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+        page.locator("#measurement-select option[value='5']").wait_for(state="attached")
+        page.select_option("#measurement-select", "5")
+        page.wait_for_function(
+            "() => document.getElementById('measurement-note').textContent.includes('N·m')", timeout=10_000
+        )
+        note = page.locator("#measurement-note").inner_text()
+        assert note == "engine-side 40 km/h: 14.20 N·m at 40.0 km/h (mean of 3 samples)", note
         page.screenshot(path=str(ARTIFACTS / "e2e_prediction_band.png"), full_page=True)
         assert page.goto(f"{page_server}/ensembles/not-a-number").status == 404  # type: ignore[union-attr]

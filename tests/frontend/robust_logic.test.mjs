@@ -2,7 +2,7 @@
 import { test } from "node:test";
 import assert from "node:assert/strict";
 import {
-  bandSeries, headlineEntry, scaleX, shortName, tornadoRows, whiskerRange, whiskerRows,
+  bandSeries, headlineEntry, measuredPoint, scaleX, shortName, tornadoRows, whiskerRange, whiskerRows,
 } from "../../frontend/static/js/robust_logic.js";
 
 const CHANGES = [
@@ -41,4 +41,18 @@ test("the band series merges the measured speed and puts the measurement only th
   assert.deepEqual(bandSeries(speeds, { speed_kmh: 25, torque_nm: 12.673 }),
     [[10, 25, 50], [9.5, null, 13.5], [9.9, null, 14.7], [10.5, null, 15.6], [null, 12.673, null]]);
   assert.deepEqual(bandSeries(speeds, null)[4], [null, null]);
+});
+
+test("a stored measurement joins the calibration point; at a shared speed the later point is drawn", () => {
+  const speeds = [{ speed_kmh: 25, p05_torque_nm: 12.5, median_torque_nm: 12.6, p95_torque_nm: 12.7 }];
+  const series = bandSeries(speeds, [{ speed_kmh: 25, torque_nm: 12.673 }, { speed_kmh: 40.5, torque_nm: 14.2 }]);
+  assert.deepEqual(series, [[25, 40.5], [12.5, null], [12.6, null], [12.7, null], [12.673, 14.2]]);
+  assert.deepEqual(bandSeries(speeds, [{ speed_kmh: 25, torque_nm: 1 }, { speed_kmh: 25, torque_nm: 2 }])[4], [2]);
+});
+
+test("a measurement's point is the mean speed and torque of its series", () => {
+  const point = measuredPoint({ time_s: [0, 1, 2, 3], speed_kmh: [24, 25, 26, 25], sprocket_torque_nm: [12, 13, 14, 13] });
+  assert.deepEqual(point, { speed_kmh: 25, torque_nm: 13, n: 4 });
+  assert.equal(measuredPoint({ speed_kmh: [1, 2], sprocket_torque_nm: [1] }), null);
+  assert.equal(measuredPoint(null), null);
 });

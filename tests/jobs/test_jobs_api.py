@@ -64,6 +64,7 @@ def test_submit_returns_202_with_the_public_shape(client: TestClient) -> None:
         ({**RUN, "window_s": [0.2, 0.9]}, 422, "window_s"),
         ({**RUN, "speed_schedule": [[0, 10]]}, 422, "exactly one"),
         ({**RUN, "solver": {"step_s": 0.5}}, 422, "solver.step_s"),
+        ({**RUN, "solver": {"warm_start": {"from_rig": {}, "from_end_time_s": 6}}}, 422, "solver.warm_start"),
         ({**RUN, "priority": 1000}, 422, "priority"),
     ],
 )

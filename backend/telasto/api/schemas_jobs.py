@@ -31,4 +31,9 @@ class JobCreate(QueueJobCreate):
     @field_validator("solver")
     @classmethod
     def _finite_solver_values(cls, solver: dict[str, Any] | None) -> dict[str, Any] | None:
+        if solver is not None and "warm_start" in solver:
+            # a warm start's source rig is the robust study's own variant (uncertainty/queued.py submits it
+            # through the queue's interface); a job request naming any rig there would run a design that is
+            # not in the library under an assembly's name
+            raise ValueError("solver.warm_start is set by robust studies, not by a job request")
         return require_finite_values(solver, "solver")

@@ -1,11 +1,12 @@
 // An ensemble's prediction (issue 17.5): the torque band per speed against the measured point it was
-// calibrated to, with the table of bands and drivers; the plot saves as PNG.
+// calibrated to and any stored measurement the user picks (its mean speed and torque), with the table of
+// bands and drivers; the plot saves as PNG.
 import { api, el, fmt } from "./api.js";
 import { lineChart } from "./plot.js";
-import { bandSeries } from "./robust_logic.js";
+import { bandSeries, measuredPoint } from "./robust_logic.js";
 
 const ensembleId = document.getElementById("ensemble-id").textContent.trim();
-let timer, chart = null;
+let timer, chart = null, lastAnswer = null, stored = null;  // stored: the picked measurement's point
 
 function triple(s, stem, digits) {
   const m = s[`median_${stem}`];
@@ -13,6 +14,7 @@ function triple(s, stem, digits) {
 }
 
 function render(answer) {
+  lastAnswer = answer;
   const r = answer.report;
   const state = document.getElementById("ensemble-state");
   state.className = `badge ${answer.complete ? "succeeded" : "running"}`;
@@ -30,8 +32,8 @@ function render(answer) {
     yLabel: "mean sprocket torque (N·m)", height: 300, series: [
       { label: "p05", color: "#9aa5b1", dash: [4, 4], spanGaps: true }, { label: "median", width: 2, points: true, spanGaps: true },
       { label: "p95", color: "#9aa5b1", dash: [4, 4], spanGaps: true },
-      { label: "measured", color: "#c0392b", points: true, width: 0 }] });
-  chart.set(bandSeries(r.speeds, r.calibrate_to));
+      { label: "measured", color: "#c0392b", points: true, line: false, pointSize: 9 }] });
+  chart.set(bandSeries(r.speeds, [r.calibrate_to, stored]));
 }
 
 async function refresh() {
@@ -48,6 +50,36 @@ async function refresh() {
   }
 }
 
+async function listMeasurements() {
+  const select = document.getElementById("measurement-select");
+  try {
+    const answer = await api("/api/measurements?limit=200");
+    select.append(...answer.items.map((m) => el("option", { value: String(m.id) }, `${m.name} (#${m.id})`)));
+  } catch (err) {
+    document.getElementById("measurement-note").textContent = `Could not list the measurements: ${err.message}`;
+  }
+}
+
+async function pickMeasurement() {
+  const id = document.getElementById("measurement-select").value;
+  const note = document.getElementById("measurement-note");
+  stored = null;
+  note.textContent = "";
+  if (id) {
+    try {
+      const m = await api(`/api/measurements/${id}?series=true`);
+      stored = measuredPoint(m.series);
+      note.textContent = stored
+        ? `${m.name}: ${fmt(stored.torque_nm, 2)} N·m at ${fmt(stored.speed_kmh, 1)} km/h (mean of ${stored.n} samples)`
+        : `${m.name} has no samples to average.`;
+    } catch (err) {
+      note.textContent = `Could not load measurement ${id}: ${err.message}`;
+    }
+  }
+  if (lastAnswer) render(lastAnswer);
+}
+
+document.getElementById("measurement-select").addEventListener("change", pickMeasurement);
 document.getElementById("ensemble-png").addEventListener("click", () => {
   const canvas = document.querySelector("#plot-band canvas");
   if (!canvas) return;
@@ -56,4 +88,5 @@ document.getElementById("ensemble-png").addEventListener("click", () => {
   link.click();
   link.remove();
 });
+listMeasurements();
 refresh();

@@ -12,7 +12,9 @@ export function lineChart(container, { xLabel, yLabel, y2Label, series, height =
       ...(series.some((s) => s.scale === "y2") ? [{ label: y2Label, scale: "y2", side: 1, grid: { show: false } }] : [])],
     series: [{ label: xLabel }, ...series.map((s, i) => ({
       label: s.label, stroke: s.color || COLORS[i % COLORS.length], width: s.width || 1.5, scale: s.scale || "y",
-      spanGaps: s.spanGaps ?? false, dash: s.dash, points: { show: s.points ?? false },
+      spanGaps: s.spanGaps ?? false, dash: s.dash, points: { show: s.points ?? false, ...(s.pointSize ? { size: s.pointSize } : {}) },
+      // line: false draws the points only (separate measured points are not joined into a curve)
+      ...(s.line === false ? { paths: () => null } : {}),
     }))],
     legend: { live: true },
   };

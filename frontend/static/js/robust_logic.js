@@ -41,9 +41,22 @@ export function headlineEntry(changes) {
 // uPlot columns of an ensemble's band: speeds (with the measured speed merged in, sorted), p05, median, p95
 // torque, and the measured torque only at its own speed (null elsewhere).
 export function bandSeries(speeds, measured) {
-  const xs = [...new Set([...(speeds || []).map((s) => s.speed_kmh), ...(measured ? [measured.speed_kmh] : [])])]
+  // measured: one point {speed_kmh, torque_nm}, a list of them (the calibration point, a stored measurement) or null
+  const points = (Array.isArray(measured) ? measured : [measured]).filter(Boolean);
+  const xs = [...new Set([...(speeds || []).map((s) => s.speed_kmh), ...points.map((p) => p.speed_kmh)])]
     .sort((a, b) => a - b);
   const at = (x, key) => (speeds.find((s) => s.speed_kmh === x) || {})[key] ?? null;
+  const measuredAt = (x) => points.filter((p) => p.speed_kmh === x).at(-1)?.torque_nm ?? null;
   return [xs, xs.map((x) => at(x, "p05_torque_nm")), xs.map((x) => at(x, "median_torque_nm")),
-    xs.map((x) => at(x, "p95_torque_nm")), xs.map((x) => (measured && x === measured.speed_kmh ? measured.torque_nm : null))];
+    xs.map((x) => at(x, "p95_torque_nm")), xs.map(measuredAt)];
+}
+
+export function measuredPoint(series) {
+  // A stored measurement's point on the torque-speed plot: the mean speed (km/h) and the mean sprocket torque
+  // (N·m) of its series (GET /api/measurements/{id}?series=true; the import already cut it to its window).
+  const torque = series?.sprocket_torque_nm || [];
+  const speed = series?.speed_kmh || [];
+  if (!torque.length || torque.length !== speed.length) return null;
+  const mean = (values) => values.reduce((a, b) => a + b, 0) / values.length;
+  return { speed_kmh: mean(speed), torque_nm: mean(torque), n: torque.length };
 }
