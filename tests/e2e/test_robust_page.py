@@ -24,7 +24,9 @@ ROBUST = {
     "samples": 16, "seed": 0, "complete": True, "pending_jobs": 0,
     "rank_by": "power at equal track speed (energy per distance), median paired change",
     "baseline_band": [{"speed_kmh": 25.0, "median_torque_nm": 12.68, "p05_torque_nm": 12.56, "p95_torque_nm": 12.69,
-                       "median_power_w": 957.0, "p05_power_w": 948.0, "p95_power_w": 958.0}],
+                       "median_power_w": 957.0, "p05_power_w": 948.0, "p95_power_w": 958.0},
+                      {"speed_kmh": 50.0, "median_torque_nm": 14.70, "p05_torque_nm": 13.53, "p95_torque_nm": 15.62,
+                       "median_power_w": 2219.0, "p05_power_w": 2042.0, "p95_power_w": 2358.0}],
     "changes": [
         {"variant": "9T-104mm", "speed_kmh": 25.0, "n_pairs": 16, "n_left_out": 0, "median_change_pct": -4.6,
          "p05_change_pct": -7.0, "p95_change_pct": -1.2, "median_change_w": -44.0, "p05_change_w": -66.0,
@@ -87,6 +89,11 @@ def test_the_robust_panel_draws_whiskers_and_tornado_and_saves_png(page_server: 
         assert page.locator("#tornado-what").inner_text() == "9T-104mm at 25 km/h"
         assert "12.68 [12.56, 12.69]" in page.locator("#robust-band tbody").inner_text()
         assert page.evaluate(INKED, "robust-whiskers") > 200 and page.evaluate(INKED, "robust-tornado") > 200
+        page.locator("#plot-robust-band .uplot canvas").wait_for()  # the baseline band drawn as a plot
+        with page.expect_download() as band_download:
+            page.locator("#robust-band-png").click()
+        band_png = band_download.value.path()
+        assert band_png is not None and Path(band_png).read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
         with page.expect_download() as download_info:
             page.locator("#robust-whiskers-png").click()
         path = download_info.value.path()

@@ -1,10 +1,22 @@
 // The study page's robust comparison (issue 17.5): whiskers of the paired power change (median, 90 %
-// interval) with P(cheaper) per variant and speed, and a tornado chart of what drives the headline answer.
-// Drawn on canvases, so "Save PNG" is the canvas itself.
+// interval) with P(cheaper) per variant and speed, a tornado chart of what drives the headline answer and the
+// baseline's torque-speed band (uPlot). Drawn on canvases, so "Save PNG" is the canvas itself.
 import { el, fmt } from "./api.js";
-import { headlineEntry, scaleX, tornadoRows, whiskerRange, whiskerRows } from "./robust_logic.js";
+import { lineChart } from "./plot.js";
+import { bandSeries, headlineEntry, scaleX, tornadoRows, whiskerRange, whiskerRows } from "./robust_logic.js";
 
 const ROW_H = 26, LEFT = 230, RIGHT_PAD = 140;
+let bandChart = null;  // the baseline band's uPlot, made on the first render
+
+function drawBand(bands) {
+  if (!window.uPlot || !(bands || []).length) return;
+  bandChart = bandChart || lineChart(document.getElementById("plot-robust-band"), { xLabel: "speed (km/h)",
+    yLabel: "torque (N·m)", height: 240, series: [
+      { label: "p05", color: "#9aa5b1", dash: [4, 4], spanGaps: true },
+      { label: "median", width: 2, points: true, spanGaps: true },
+      { label: "p95", color: "#9aa5b1", dash: [4, 4], spanGaps: true }] });
+  bandChart.set(bandSeries(bands, null).slice(0, 4));  // x, p05, median, p95 (no measured series here)
+}
 
 function canvasFor(id, rows) {
   const canvas = document.getElementById(id);
@@ -91,10 +103,15 @@ export function renderRobust(robust) {
     el("li", {}, `${r.variant}: ${fmt(r.mean_median_power_change_pct, 1)} % power`)));
   drawWhiskers(robust.changes);
   drawTornado(robust.changes);
+  drawBand(robust.baseline_band);
 }
 
 export function savePng(canvasId, name) {
-  const link = el("a", { href: document.getElementById(canvasId).toDataURL("image/png"), download: name });
+  // a canvas id, or the id of a uPlot's container (its canvas is inside)
+  const node = document.getElementById(canvasId);
+  const canvas = node.tagName === "CANVAS" ? node : node.querySelector("canvas");
+  if (!canvas) return;
+  const link = el("a", { href: canvas.toDataURL("image/png"), download: name });
   document.body.append(link);
   link.click();
   link.remove();

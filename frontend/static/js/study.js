@@ -189,4 +189,6 @@ document.getElementById("robust-whiskers-png").addEventListener("click", () =>
   savePng("robust-whiskers", `study-${studyId}-power-change.png`));
 document.getElementById("robust-tornado-png").addEventListener("click", () =>
   savePng("robust-tornado", `study-${studyId}-drivers.png`));
+document.getElementById("robust-band-png").addEventListener("click", () =>
+  savePng("plot-robust-band", `study-${studyId}-baseline-band.png`));
 refresh();
