@@ -71,6 +71,8 @@ class Recorder:
         self.latencies: dict[str, list[float]] = defaultdict(list)
         self.errors: dict[str, int] = defaultdict(int)
         self.failures: dict[str, int] = defaultdict(int)  # errors by kind (timeouts, status codes)
+        self.opened = time.monotonic()  # the round's start: reads are also kept by their time since it
+        self.timed_reads: list[tuple[float, float]] = []  # (s since the round's start, latency s)
 
 
 async def browse(
@@ -88,6 +90,7 @@ async def browse(
                 ok = False
                 rec.failures[f"{label}: {type(exc).__name__}"] += 1
             rec.latencies[label].append(time.monotonic() - started)
+            rec.timed_reads.append((started - rec.opened, time.monotonic() - started))
             rec.errors[label] += 0 if ok else 1
         await asyncio.sleep(rng.uniform(0.3, 0.9))
 
@@ -116,6 +119,7 @@ async def follow_all(
 ) -> Recorder:
     rec = Recorder()
     until = time.monotonic() + seconds
+    rec.opened = time.monotonic()
     limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
     async with httpx.AsyncClient(base_url=base_url, headers=headers, timeout=30, limits=limits) as client:
         await asyncio.gather(*(follow(client, job_ids[user % len(job_ids)], until, rec) for user in range(users)))
@@ -154,6 +158,16 @@ async def load_round(
     for name, count in failures.items():
         rec.failures[name] += count
     return rec
+
+
+def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0) -> str:
+    """p50 / p99 ms of the reads started in each ``bin_s`` of the rounds (pooled over the rounds)."""
+    bins: dict[int, list[float]] = defaultdict(list)
+    for rec, _ in rounds:
+        for offset, latency in rec.timed_reads:
+            bins[int(offset // bin_s)].append(latency)
+    return ", ".join(f"{k * bin_s:g}-{(k + 1) * bin_s:g} s {percentile(v, 0.5):.0f}/{percentile(v, 0.99):.0f} ms "
+                     f"(n {len(v)})" for k, v in sorted(bins.items()))  # fmt: skip
 
 
 def running_jobs(team: Topology) -> list[int]:
@@ -236,6 +250,7 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
         print(f"{name} failures: {dict(failures) or 'none'}")
         print(f"{name}: all reads p50 {percentile(reads, 0.5):.1f} ms, p99 {percentile(reads, 0.99):.1f} ms "
               f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples")  # fmt: skip
+        print(f"{name}: reads by time since the round's start (when the streams open): " + by_time(results[name]))
 
 
 def worker_tasks(team: Topology) -> list[int]:
@@ -288,8 +303,12 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=30.0)
     parser.add_argument("--rounds", type=int, default=2)
     parser.add_argument("--baseline", type=Path, help="another checkout's root (with backend/ and jobs/)")
-    parser.add_argument("--baseline-worker-nice", type=int, default=0,
-                        help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)")
+    parser.add_argument(
+        "--baseline-worker-nice",
+        type=int,
+        default=0,
+        help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)",
+    )
     args = parser.parse_args()
     codes = {"current": REPO} if args.baseline is None else {"baseline": args.baseline, "current": REPO}
     postgres, redis = PrivatePostgres(), PrivateRedis(appendonly=False)
