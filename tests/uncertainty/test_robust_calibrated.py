@@ -1,6 +1,7 @@
 """Per-sample calibration inside a robust study: variants reuse their baseline sample's fitted tension (17.3).
 
-Known answers from the stand-in (``linear_stand_in``: T = 100 b v/25 + 0.07 F mu/0.15). The baseline's fit
+Known answers from the stand-in (``testkit.stand_in.linear_runner``:
+T = 100 b v/25 + 0.07 F mu/0.15). The baseline's fit
 gives 0.07 F_i mu_i / 0.15 = T* - 100 b_i (T* the measured 12.673 Nm at 25 km/h). A variant with the PTFE
 rail (mu 0.09) on the same F_i changes the torque by (T* - 100 b_i)(0.09 / mu_i - 1) at every speed; had it
 fitted its own tension it would change nothing at 25 km/h, had it kept the nominal tension the change would
@@ -28,8 +29,7 @@ from telasto.db.session import session_factory
 from telasto.errors import describe
 from telasto_jobs.queue import make_queue
 from telasto_jobs.worker import execute_job
-
-from .linear_stand_in import FAST, linear_runner
+from testkit.stand_in import FAST, linear_runner
 
 TARGET = 12.673
 BEARING = "subsystems.rear_suspension.parameters.wheel_bearing_torque_nm"
