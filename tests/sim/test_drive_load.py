@@ -42,8 +42,9 @@ def _loaded_rig(rig: Type1Rig) -> Type1Rig:
     return rig.model_copy(update={"tensioner": tensioner, "controller": motor})
 
 
-def _run_with_traction(rig: Type1Rig) -> dict[str, np.ndarray]:
-    """Simulate ``rig`` at 10 km/h with the lower run pulled forward by ``_pull_at(t)``; the recorded series."""
+def _run_with_traction(rig: Type1Rig) -> tuple[dict[str, np.ndarray], Recorder]:
+    """Simulate ``rig`` at 10 km/h with the lower run pulled forward by ``_pull_at(t)``; the recorded series and
+    the recorder (its ``cause`` and ``diverged_at_s`` say whether and why the run stopped early)."""
     settings = SimSettings(speed_kmh=10.0, end_time_s=HOLD_S[1], window_s=HOLD_S)
     built = build_model(_loaded_rig(rig), settings)
     element = built.general_contact
@@ -62,7 +63,7 @@ def _run_with_traction(rig: Type1Rig) -> dict[str, np.ndarray]:
     built.mbs.SetPreStepUserFunction(pre_step)
     error = solve(built.mbs, simulation_settings(built), settings.integrator)
     assert error is None, error
-    return recorder.series()
+    return recorder.series(), recorder
 
 
 def _slip_teeth(rig: Type1Rig, series: dict[str, np.ndarray]) -> float:
@@ -88,7 +89,8 @@ def _at_tension(rig: Type1Rig, tension_n: float | None) -> Type1Rig:
 @pytest.mark.parametrize("tension_n", [None, LOW_TENSION_N], ids=["calibrated", "slack"])
 def test_the_teeth_carry_3_kn_of_belt_pull_without_jumping(tension_n: float | None) -> None:
     rig = _at_tension(thesis_type1_rig(), tension_n)
-    series = _run_with_traction(rig)
+    series, recorder = _run_with_traction(rig)
+    assert recorder.cause is None, f"{recorder.cause} at {recorder.diverged_at_s} s"  # held to the end
     t = series["time_s"]
     held = (t >= HOLD_S[0]) & (t <= HOLD_S[1])
     torque = float(np.mean(series["sprocket_torque_nm"][held]))
@@ -103,8 +105,14 @@ def test_the_knob_teeth_of_before_let_the_belt_jump() -> None:
     """The detector sees the belt slip: the former knob teeth (12 mm knobs on the pitch circle) let it ratchet
     (measured: 20.4 tooth pitches in the 1.5 s at the 151 N static tension of the viscous belt's calibration,
     0.67 at the 559 N of the hysteretic belt's), where the teeth hold it within 0.1. Run at the slack 151 N:
-    the knobs' failure does not hang on the calibrated tension."""
+    the knobs' failure does not hang on the calibrated tension. The failure is either the ratchet or, worse,
+    the belt thrown off the sprocket under the pull (the run's watch stops it: "a segment left its path"; seen on
+    some machines at ~2.5 s, a chaotic run) - both after the pull has begun, which the teeth prevent."""
     rig = _at_tension(thesis_type1_rig(), LOW_TENSION_N)
     knobs = rig.sprocket.model_copy(update={"tooth": None, "knob_radius_m": 0.012})
-    series = _run_with_traction(rig.model_copy(update={"sprocket": knobs}))
-    assert _slip_teeth(rig, series) > 0.5
+    series, recorder = _run_with_traction(rig.model_copy(update={"sprocket": knobs}))
+    if recorder.cause is not None:
+        assert "left its path" in recorder.cause, recorder.cause
+        assert recorder.diverged_at_s is not None and recorder.diverged_at_s > RAMP_S[0]
+    else:
+        assert _slip_teeth(rig, series) > 0.5
