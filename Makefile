@@ -29,6 +29,7 @@ run: install
 
 lint:
 	$(BIN)/ruff check backend jobs tests bench
+	$(BIN)/ruff format --check backend jobs tests bench
 	$(BIN)/mypy
 
 test: install browser lint

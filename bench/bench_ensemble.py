@@ -167,21 +167,32 @@ def _report(study_id: int, args: argparse.Namespace, wall: float, jobs: list[Any
     total_cpu = sum(nominal) + sum(samples) + sum(sources)
     rows = [
         ("machine", f"{platform.node()} {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()}"),
-        ("study", f"{study_id}: samples {args.samples}, variants {args.variants or 'all'}, "
-                  f"speeds {args.speeds or 'example'}, warm {args.warm or 'no (from rest)'}"),
+        (
+            "study",
+            f"{study_id}: samples {args.samples}, variants {args.variants or 'all'}, "
+            f"speeds {args.speeds or 'example'}, warm {args.warm or 'no (from rest)'}",
+        ),
         ("workers (processes)", str(args.workers)),
         ("jobs per state", ", ".join(f"{k}={v}" for k, v in sorted(counts.items()))),
         ("wall time", f"{wall:.0f} s ({wall / 60:.1f} min)"),
         ("job wall mean", f"{mean_wall:.1f} s"),
-        ("CPU: nominal / sample / warm source", f"{c_nom:.2f} s x {len(nominal)} / {c_smp:.2f} s x {len(samples)} / "
-                                                f"{c_src:.2f} s x {len(sources)}; total {total_cpu:.0f} s"),
-        ("projection: full example, 16 samples",
-         f"{FULL_RUNS} runs x {mean_wall:.1f} s / {args.workers} workers = "
-         f"{FULL_RUNS * mean_wall / args.workers / 60:.1f} min (at this run's job wall time)"),
-        ("projection on idle cores (CPU bound)",
-         f"({n_nom} x {c_nom:.2f} + {n_smp} x {c_smp:.2f}" + (f" + {n_nom} x {c_src:.2f}" if args.warm else "")
-         + f") CPU s / {args.workers} = {full_cpu / args.workers / 60:.1f} min"),
-    ]  # fmt: skip
+        (
+            "CPU: nominal / sample / warm source",
+            f"{c_nom:.2f} s x {len(nominal)} / {c_smp:.2f} s x {len(samples)} / "
+            f"{c_src:.2f} s x {len(sources)}; total {total_cpu:.0f} s",
+        ),
+        (
+            "projection: full example, 16 samples",
+            f"{FULL_RUNS} runs x {mean_wall:.1f} s / {args.workers} workers = "
+            f"{FULL_RUNS * mean_wall / args.workers / 60:.1f} min (at this run's job wall time)",
+        ),
+        (
+            "projection on idle cores (CPU bound)",
+            f"({n_nom} x {c_nom:.2f} + {n_smp} x {c_smp:.2f}"
+            + (f" + {n_nom} x {c_src:.2f}" if args.warm else "")
+            + f") CPU s / {args.workers} = {full_cpu / args.workers / 60:.1f} min",
+        ),
+    ]
     width = max(len(k) for k, _ in rows)
     print("\n".join(f"{k:<{width}}  {v}" for k, v in rows))
 

@@ -106,8 +106,9 @@ class BenchError(RuntimeError):
 def _checked(response: httpx.Response) -> httpx.Response:
     """The response, or a ``BenchError`` naming the request, the status and the API's detail."""
     if response.status_code >= 400:
-        raise BenchError(f"{response.request.method} {response.request.url.path}: {response.status_code} "
-                         f"{response.text[:300]}")  # fmt: skip
+        raise BenchError(
+            f"{response.request.method} {response.request.url.path}: {response.status_code} {response.text[:300]}"
+        )
     return response
 
 
@@ -154,8 +155,11 @@ def measure(team: Topology, n_jobs: int) -> dict[str, float]:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--jobs", type=int, default=200, help="jobs submitted at once (default 200)")
-    parser.add_argument("--modes", default="team,embedded", help="comma-separated: team (PostgreSQL + Redis, "
-                        "with a user and token), embedded (SQLite); default both")  # fmt: skip
+    parser.add_argument(
+        "--modes",
+        default="team,embedded",
+        help="comma-separated: team (PostgreSQL + Redis, with a user and token), embedded (SQLite); default both",
+    )
     args = parser.parse_args()
     if args.jobs < 1:
         parser.error("--jobs: at least 1")

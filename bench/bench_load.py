@@ -57,13 +57,17 @@ def percentile(values: list[float], q: float) -> float:
 def page_visits(job_id: int) -> list[list[tuple[str, str]]]:
     """What the browser requests per page (route label, path)."""
     return [
-        [("page / (library)", "/"), ("api auth/me", "/api/auth/me"),
-         ("api assemblies", "/api/assemblies?limit=200"), ("api assembly", f"/api/assemblies/{ASSEMBLY}"),
-         ("api revisions", f"/api/assemblies/{ASSEMBLY}/revisions")],
+        [
+            ("page / (library)", "/"),
+            ("api auth/me", "/api/auth/me"),
+            ("api assemblies", "/api/assemblies?limit=200"),
+            ("api assembly", f"/api/assemblies/{ASSEMBLY}"),
+            ("api revisions", f"/api/assemblies/{ASSEMBLY}/revisions"),
+        ],
         [("page /runs", "/runs"), ("api jobs list", "/api/jobs?limit=100")],
         [("page /studies", "/studies"), ("api studies", "/api/studies?limit=200")],
         [("page /runs/{id}", f"/runs/{job_id}"), ("api job", f"/api/jobs/{job_id}")],
-    ]  # fmt: skip
+    ]
 
 
 class Recorder:
@@ -166,8 +170,10 @@ def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0) -> str
     for rec, _ in rounds:
         for offset, latency in rec.timed_reads:
             bins[int(offset // bin_s)].append(latency)
-    return ", ".join(f"{k * bin_s:g}-{(k + 1) * bin_s:g} s {percentile(v, 0.5):.0f}/{percentile(v, 0.99):.0f} ms "
-                     f"(n {len(v)})" for k, v in sorted(bins.items()))  # fmt: skip
+    return ", ".join(
+        f"{k * bin_s:g}-{(k + 1) * bin_s:g} s {percentile(v, 0.5):.0f}/{percentile(v, 0.99):.0f} ms (n {len(v)})"
+        for k, v in sorted(bins.items())
+    )
 
 
 def running_jobs(team: Topology) -> list[int]:
@@ -183,8 +189,9 @@ def wait_for_progress(team: Topology, workers: int, timeout_s: float = 600.0) ->
     try:
         deadline = time.monotonic() + timeout_s
         while time.monotonic() < deadline:
-            answer = httpx.get(f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers,
-                               timeout=60)  # fmt: skip
+            answer = httpx.get(
+                f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers, timeout=60
+            )
             if sum(1 for item in answer.json()["items"] if item["progress"] > 0) >= workers:
                 return
             time.sleep(1.0)
@@ -222,9 +229,11 @@ async def measured_round(
 def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argparse.Namespace) -> None:
     names = list(results)
     routes = sorted({label for rounds in results.values() for rec, _ in rounds for label in rec.latencies})
-    print(f"\n{args.users} users, {args.seconds:g} s x {args.rounds} round(s) per code; machine: "
-          f"{os.cpu_count()} cores ({platform.processor() or platform.machine()}), load avg "
-          f"{os.getloadavg()[0]:.1f} at the end (shared)")  # fmt: skip
+    print(
+        f"\n{args.users} users, {args.seconds:g} s x {args.rounds} round(s) per code; machine: "
+        f"{os.cpu_count()} cores ({platform.processor() or platform.machine()}), load avg "
+        f"{os.getloadavg()[0]:.1f} at the end (shared)"
+    )
     header = "| route | " + " | ".join(f"{name} n | {name} p50 ms | {name} p99 ms | {name} errors" for name in names)
     print(header + " |")
     print("|---" * (1 + 4 * len(names)) + "|")
@@ -236,8 +245,12 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             if route.endswith("(count)") or not values:
                 cells += [str(len(values)), "", "", str(errors)]
             else:
-                cells += [str(len(values)), f"{percentile(values, 0.5):.1f}", f"{percentile(values, 0.99):.1f}",
-                          str(errors)]  # fmt: skip
+                cells += [
+                    str(len(values)),
+                    f"{percentile(values, 0.5):.1f}",
+                    f"{percentile(values, 0.99):.1f}",
+                    str(errors),
+                ]
         print(f"| {route} | " + " | ".join(cells) + " |")
     for name in names:
         samples = [s for _, samples in results[name] for s in samples]
@@ -248,8 +261,10 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             for kind, count in rec.failures.items():
                 failures[kind] += count
         print(f"{name} failures: {dict(failures) or 'none'}")
-        print(f"{name}: all reads p50 {percentile(reads, 0.5):.1f} ms, p99 {percentile(reads, 0.99):.1f} ms "
-              f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples")  # fmt: skip
+        print(
+            f"{name}: all reads p50 {percentile(reads, 0.5):.1f} ms, p99 {percentile(reads, 0.99):.1f} ms "
+            f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples"
+        )
         print(f"{name}: reads by time since the round's start (when the streams open): " + by_time(results[name]))
 
 
@@ -317,8 +332,13 @@ def main() -> None:
         postgres.start()
         redis.start()
         upgrade_database(postgres.url)
-        team = Topology(database_url=postgres.url, queue_url=f"{redis.url}?name=load", storage_dir=storage,
-                        lease_s=10.0, runner=None)  # fmt: skip
+        team = Topology(
+            database_url=postgres.url,
+            queue_url=f"{redis.url}?name=load",
+            storage_dir=storage,
+            lease_s=10.0,
+            runner=None,
+        )
         team.start_api()  # seeds the library; submits the long runs
         for _ in range(4):
             httpx.post(f"{team.base_url}/api/jobs", json=LONG_RUN, headers=team.headers, timeout=30).raise_for_status()

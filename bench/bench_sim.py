@@ -44,9 +44,7 @@ def window_for(end_time_s: float) -> tuple[float, float]:
     return (6.0, 9.0) if end_time_s >= 9.0 else (end_time_s * 2 / 3, end_time_s)
 
 
-def speed_table(
-    rig: Type1Rig, speeds: list[float], end_time_s: float, laws: list[str], elements: list[str]
-) -> None:
+def speed_table(rig: Type1Rig, speeds: list[float], end_time_s: float, laws: list[str], elements: list[str]) -> None:
     print(f"\n### Cost per simulated second ({end_time_s:g} s runs, window {window_for(end_time_s)})\n")
     print(
         "| track element | connection | speed km/h | status | step s | wall s / sim s | CPU s / sim s | "
@@ -55,9 +53,12 @@ def speed_table(
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for element, law, speed in ((e, law, v) for e in elements for law in laws for v in speeds):
         settings = SimSettings(
-            speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), connection_law=law,
+            speed_kmh=speed,
+            end_time_s=end_time_s,
+            window_s=window_for(end_time_s),
+            connection_law=law,
             track_element=element,
-        )  # fmt: skip
+        )
         s = simulate(rig, settings).summary
         sim = max(s["sim_time_s"], 1e-9)
         print(
@@ -69,17 +70,13 @@ def speed_table(
 
 
 def convergence_table(rig: Type1Rig, speed: float, end_time_s: float) -> None:
-    base = stable_step_s(
-        rig, SimSettings(speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s))
-    )
+    base = stable_step_s(rig, SimSettings(speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s)))
     print(f"\n### Step convergence at {speed:g} km/h ({end_time_s:g} s runs)\n")
     print("| step s | status | mean torque Nm | spread Nm | CPU s / sim s |")
     print("|---|---|---|---|---|")
     torques = []
     for step in (base, base / 2):
-        settings = SimSettings(
-            speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), step_s=step
-        )
+        settings = SimSettings(speed_kmh=speed, end_time_s=end_time_s, window_s=window_for(end_time_s), step_s=step)
         s = simulate(rig, settings).summary
         torques.append(s["mean_torque_nm"])
         print(

@@ -78,9 +78,7 @@ def wait_final(url: str, ids: list[int], timeout_s: float) -> None:
     deadline = time.monotonic() + timeout_s
     while time.monotonic() < deadline:
         with sessions() as session:
-            open_jobs = session.execute(
-                select(Job.id).where(Job.id.in_(ids), Job.state.not_in(FINAL_STATES))
-            ).all()
+            open_jobs = session.execute(select(Job.id).where(Job.id.in_(ids), Job.state.not_in(FINAL_STATES))).all()
         if not open_jobs:
             return
         time.sleep(1.0)
@@ -95,8 +93,9 @@ def report(url: str, ids: list[int], kills: int, args: argparse.Namespace, wall_
         finals: Counter[int] = Counter()
         for job_id, data, created in session.execute(
             select(JobEvent.job_id, JobEvent.data, JobEvent.created_at)
-            .where(JobEvent.job_id.in_(ids), JobEvent.kind == "state").order_by(JobEvent.seq)
-        ):  # fmt: skip
+            .where(JobEvent.job_id.in_(ids), JobEvent.kind == "state")
+            .order_by(JobEvent.seq)
+        ):
             if data.get("state") == "running" and job_id not in first_claim:
                 first_claim[job_id] = (created - jobs[job_id].created_at).total_seconds()
             finals[job_id] += data.get("state") in FINAL_STATES
@@ -105,11 +104,15 @@ def report(url: str, ids: list[int], kills: int, args: argparse.Namespace, wall_
     reruns = sum(1 for job in jobs.values() if job.attempts > 1)
     end_to_end = [(job.finished_at - job.created_at).total_seconds() for job in jobs.values() if job.finished_at]
     queue_latency = list(first_claim.values())
-    print(f"\nsoak: {len(ids)} jobs at {args.rate:g}/s, 2 workers, one SIGKILLed every {args.kill_every:g} s "
-          f"({kills} kills), {wall_s:.0f} s; machine: {os.cpu_count()} cores ({platform.machine()}), load avg "
-          f"{os.getloadavg()[0]:.1f} (shared)")  # fmt: skip
-    print(f"lost: {len(lost)} {lost[:10]}  duplicated: {len(duplicated)} {duplicated[:10]}  "
-          f"re-run after a kill: {reruns}  states: {dict(Counter(job.state for job in jobs.values()))}")
+    print(
+        f"\nsoak: {len(ids)} jobs at {args.rate:g}/s, 2 workers, one SIGKILLed every {args.kill_every:g} s "
+        f"({kills} kills), {wall_s:.0f} s; machine: {os.cpu_count()} cores ({platform.machine()}), load avg "
+        f"{os.getloadavg()[0]:.1f} (shared)"
+    )
+    print(
+        f"lost: {len(lost)} {lost[:10]}  duplicated: {len(duplicated)} {duplicated[:10]}  "
+        f"re-run after a kill: {reruns}  states: {dict(Counter(job.state for job in jobs.values()))}"
+    )
     print("| s | p50 | p90 | p99 | max |\n|---|---|---|---|---|")
     for name, values in (("queue latency (submit -> first claim)", queue_latency), ("submit -> finished", end_to_end)):
         print(f"| {name} | " + " | ".join(f"{percentile(values, q):.2f}" for q in (0.5, 0.9, 0.99, 1.0)) + " |")
@@ -131,8 +134,13 @@ def main() -> None:
         postgres.start()
         redis.start()
         upgrade_database(postgres.url)
-        team = Topology(database_url=postgres.url, queue_url=f"{redis.url}?name=soak", storage_dir=storage,
-                        lease_s=2.0, orphan_grace_s=5.0)  # fmt: skip
+        team = Topology(
+            database_url=postgres.url,
+            queue_url=f"{redis.url}?name=soak",
+            storage_dir=storage,
+            lease_s=2.0,
+            orphan_grace_s=5.0,
+        )
         team.start_worker()
         team.start_worker()
         killer = Killer(team, args.kill_every)

@@ -74,13 +74,24 @@ def page_loads(study_id: int, loads: int) -> list[tuple[str, list[float], int]]:
 def _report_loads(results: list[tuple[str, list[float], int]]) -> None:
     rows = [("request", "loads", "p50 ms", "max ms", "answer")]
     for path, times, size in results:
-        rows.append((f"GET {path}", str(len(times)), f"{statistics.median(times):.1f}", f"{max(times):.1f}",
-                     f"{size / 1024:.1f} KiB"))  # fmt: skip
+        rows.append(
+            (
+                f"GET {path}",
+                str(len(times)),
+                f"{statistics.median(times):.1f}",
+                f"{max(times):.1f}",
+                f"{size / 1024:.1f} KiB",
+            )
+        )
     widths = [max(len(row[i]) for row in rows) for i in range(len(rows[0]))]
     print("\nstudy page load (TestClient, in process; the first load is included)")
     for row in rows:
-        print("  ".join(cell.ljust(width) if i == 0 else cell.rjust(width)
-                        for i, (cell, width) in enumerate(zip(row, widths, strict=True))))  # fmt: skip
+        print(
+            "  ".join(
+                cell.ljust(width) if i == 0 else cell.rjust(width)
+                for i, (cell, width) in enumerate(zip(row, widths, strict=True))
+            )
+        )
 
 
 def run(study_file: Path, workers: int, poll_s: float, loads: int = 20) -> int:

@@ -60,11 +60,7 @@ def run_row(label: str, speed: float, args: argparse.Namespace) -> str:
     s = result.summary
     cpu, build = s["cpu_time_s"], s["build_cpu_s"]
     sim = s["sim_time_s"] or 1e-9
-    status = (
-        s["status"]
-        if s["status"] == "succeeded"
-        else f"{s['status']} at {s['diverged_at_s']:.2f} s: {s['cause']}"
-    )
+    status = s["status"] if s["status"] == "succeeded" else f"{s['status']} at {s['diverged_at_s']:.2f} s: {s['cause']}"
     return (
         f"| {label} | {speed:g} | {settings.end_time_s:.1f} | {status} | {_fmt(s.get('step_s'))} | {wall / sim:.2f} | "
         f"{cpu / sim:.2f} | {build:.2f} | {(cpu - build) / sim:.2f} | "
@@ -82,12 +78,8 @@ def main() -> None:
     p.add_argument("--road-speed", type=float, default=20.0)
     p.add_argument("--type1-speeds", default="25")
     args = p.parse_args()
-    print(
-        f"machine: {cpu_model()}, {os.cpu_count()} cores, {platform.python_version()} (shared with other agents)"
-    )
-    print(
-        f"\n### Full vehicle, cost per simulated second (ramp {args.accel:g} m/s^2, hold {args.hold:g} s)\n"
-    )
+    print(f"machine: {cpu_model()}, {os.cpu_count()} cores, {platform.python_version()} (shared with other agents)")
+    print(f"\n### Full vehicle, cost per simulated second (ramp {args.accel:g} m/s^2, hold {args.hold:g} s)\n")
     print(
         "| rig | speed km/h | sim s | status | step s | wall s / sim s | CPU s / sim s | build CPU s | "
         "solve CPU s / sim s | mean torque Nm | vehicle km/h | slip | max sinkage mm | pitch deg |"

@@ -29,9 +29,11 @@ CANDIDATES = ((6.0, (4.0, 6.0)), (5.0, (3.5, 5.0)), (5.0, (4.0, 5.0)), (4.5, (3.
 VARIANTS = {
     "base": {},
     "9T": {"subsystems.sprocket.parameters.teeth": 9.0},
-    "big-rear": {"subsystems.rear_suspension.parameters.r_wheel_radius_mm": 95.0,
-                 "subsystems.rear_suspension.parameters.armwheel_radius_mm": 75.0},
-}  # fmt: skip
+    "big-rear": {
+        "subsystems.rear_suspension.parameters.r_wheel_radius_mm": 95.0,
+        "subsystems.rear_suspension.parameters.armwheel_radius_mm": 75.0,
+    },
+}
 
 
 def _rigs(samples: int) -> list[tuple[str, Any]]:
@@ -69,10 +71,14 @@ def _simulate(job: tuple[str, Any, float]) -> dict[str, Any]:
         return {"torque_nm": float(np.mean(torque[inside])), **verdict}
 
     return {
-        "rig": name, "speed_kmh": speed, "status": result.status, "cpu_s": result.summary["cpu_time_s"],
-        "build_cpu_s": result.summary["build_cpu_s"], "reference": judged(window),
+        "rig": name,
+        "speed_kmh": speed,
+        "status": result.status,
+        "cpu_s": result.summary["cpu_time_s"],
+        "build_cpu_s": result.summary["build_cpu_s"],
+        "reference": judged(window),
         "candidates": {c: judged(c[1]) for c in CANDIDATES},
-    }  # fmt: skip
+    }
 
 
 def _table(rows: list[dict[str, Any]]) -> None:
@@ -86,8 +92,12 @@ def _table(rows: list[dict[str, Any]]) -> None:
         for c in CANDIDATES:
             v = row["candidates"][c]
             change = 100 * (v["torque_nm"] / ref["torque_nm"] - 1)
-            figures = (abs(change), 100 * v["drift_fraction"], 100 * v["spread_fraction"],
-                       100 * v["speed_error_fraction"])  # fmt: skip
+            figures = (
+                abs(change),
+                100 * v["drift_fraction"],
+                100 * v["spread_fraction"],
+                100 * v["speed_error_fraction"],
+            )
             worst[c] = [max(a, b) for a, b in zip(worst[c], figures, strict=True)]
             unsteady[c] += 0 if v["steady"] else 1
             flag = "" if v["steady"] else "!"
@@ -143,8 +153,11 @@ def warm_main(args: argparse.Namespace, speeds: list[float]) -> int:
     settle_s, average_s = (float(v) for v in args.warm.split(":"))
     _, resolved = resolve_design("thesis-sled-type1", None)
     nominal = {name: rig_from_resolved(apply_values(resolved, change)) for name, change in VARIANTS.items()}
-    jobs = [(name, nominal[name.partition("-")[2]], rig, speed, settle_s, average_s)
-            for name, rig in _rigs(args.samples)[1:] for speed in speeds]  # fmt: skip
+    jobs = [
+        (name, nominal[name.partition("-")[2]], rig, speed, settle_s, average_s)
+        for name, rig in _rigs(args.samples)[1:]
+        for speed in speeds
+    ]
     print(f"machine {platform.node()} {platform.machine()}, {os.cpu_count()} cores, load {os.getloadavg()}")
     context = multiprocessing.get_context("spawn")
     with futures.ProcessPoolExecutor(max_workers=args.workers, mp_context=context) as pool:
@@ -159,12 +172,16 @@ def warm_main(args: argparse.Namespace, speeds: list[float]) -> int:
         st = warm["steady"]
         worst, unsteady = max(worst, abs(change)), unsteady + (0 if st["steady"] else 1)
         figures = "/".join(f"{100 * st[k]:.1f}" for k in ("drift_fraction", "spread_fraction", "speed_error_fraction"))
-        print(f"{r['rig']:<12} {r['speed_kmh']:>5g} {cold['mean_torque_nm']:8.3f} {warm['mean_torque_nm']:8.3f} "
-              f"{change:+6.2f}  {figures:>20}  {st['steady']!s:>6}  {cold['cpu_time_s']:.2f}/{warm['cpu_time_s']:.2f}"
-              f"{' REFUSED ' + warm['warm_start_refused'] if warm.get('warm_start_refused') else ''}")  # fmt: skip
+        print(
+            f"{r['rig']:<12} {r['speed_kmh']:>5g} {cold['mean_torque_nm']:8.3f} {warm['mean_torque_nm']:8.3f} "
+            f"{change:+6.2f}  {figures:>20}  {st['steady']!s:>6}  {cold['cpu_time_s']:.2f}/{warm['cpu_time_s']:.2f}"
+            f"{' REFUSED ' + warm['warm_start_refused'] if warm.get('warm_start_refused') else ''}"
+        )
     cpu = [(r["cold"]["cpu_time_s"], r["warm"]["cpu_time_s"]) for r in rows]
-    print(f"worst |dT| {worst:.2f} %, unsteady warm windows {unsteady} of {len(rows)}; "
-          f"CPU mean 9 s {np.mean([c for c, _ in cpu]):.2f} s, warm {np.mean([w for _, w in cpu]):.2f} s")
+    print(
+        f"worst |dT| {worst:.2f} %, unsteady warm windows {unsteady} of {len(rows)}; "
+        f"CPU mean 9 s {np.mean([c for c, _ in cpu]):.2f} s, warm {np.mean([w for _, w in cpu]):.2f} s"
+    )
     return 0
 
 

@@ -22,10 +22,24 @@ from telasto.terra.models import TrackCase
 from telasto.terra.performance import track_performance
 
 COLUMNS = (
-    "towing N", "slip (eq. 7)", "flat slip", "model DP N", "model thrust N", "analytic effort at slip N",
-    "analytic DP at slip N", "track load N", "contact m", "model max sinkage mm", "analytic z0 mm", "model R_c N",
-    "analytic R_c(z0) N", "R_c(model rut) N", "belly drag N", "pitch deg", "vehicle km/h",
-)  # fmt: skip
+    "towing N",
+    "slip (eq. 7)",
+    "flat slip",
+    "model DP N",
+    "model thrust N",
+    "analytic effort at slip N",
+    "analytic DP at slip N",
+    "track load N",
+    "contact m",
+    "model max sinkage mm",
+    "analytic z0 mm",
+    "model R_c N",
+    "analytic R_c(z0) N",
+    "R_c(model rut) N",
+    "belly drag N",
+    "pitch deg",
+    "vehicle km/h",
+)
 
 
 def run_row(tow_n: float, end_time_s: float) -> list[str]:
@@ -47,11 +61,24 @@ def run_row(tow_n: float, end_time_s: float) -> list[str]:
     ref = track_performance(case)
     rut = float(relations.compaction_resistance_n(s["max_sinkage_mm"] / 1000.0, b, soil.n, soil.kc, soil.kphi))
     values: list[Any] = [
-        tow_n, s["slip"], s["flat_slip"], s["drawbar_pull_n"], s["ground_thrust_n"], ref.tractive_effort_n,
-        ref.drawbar_pull_n, s["ground_normal_n"], case.contact_length_m, s["max_sinkage_mm"], ref.sinkage_m * 1e3,
-        s["ground_resistance_n"], ref.compaction_resistance_n, rut, s["belly_drag_n"], s["pitch_deg"],
+        tow_n,
+        s["slip"],
+        s["flat_slip"],
+        s["drawbar_pull_n"],
+        s["ground_thrust_n"],
+        ref.tractive_effort_n,
+        ref.drawbar_pull_n,
+        s["ground_normal_n"],
+        case.contact_length_m,
+        s["max_sinkage_mm"],
+        ref.sinkage_m * 1e3,
+        s["ground_resistance_n"],
+        ref.compaction_resistance_n,
+        rut,
+        s["belly_drag_n"],
+        s["pitch_deg"],
         s["mean_speed_kmh"],
-    ]  # fmt: skip
+    ]
     digits = (0, 4, 4, 0, 0, 0, 0, 0, 3, 1, 1, 1, 1, 1, 1, 2, 2)
     return [f"{v:.{d}f}" if isinstance(v, float | int) else str(v) for v, d in zip(values, digits, strict=True)]
 

@@ -43,8 +43,10 @@ def main() -> None:
     args = parser.parse_args()
     rig = seed_vehicle_rig(args.assembly)
     print(f"machine: {cpu_model()}, {platform.python_implementation()} {platform.python_version()} (shared)")
-    print("| speed km/h | launch ends s | settled s after | 1 s torque means Nm | default window s | steady | "
-          "torque drift Nm | spread Nm | limit Nm | speed drift km/h | mean torque Nm | status |")
+    print(
+        "| speed km/h | launch ends s | settled s after | 1 s torque means Nm | default window s | steady | "
+        "torque drift Nm | spread Nm | limit Nm | speed drift km/h | mean torque Nm | status |"
+    )
     print("|---|---|---|---|---|---|---|---|---|---|---|---|")
     for speed in (float(v) for v in args.speeds.split(",")):
         launch_end = SETTLE_S + launch_duration_s(rig, speed)

@@ -34,8 +34,14 @@ def _isolated_storage(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path
     from telasto.config import get_settings
 
     storage = tmp_path_factory.mktemp("storage")
-    keys = ("TELASTO_STORAGE_DIR", "TELASTO_DATABASE_URL", "TELASTO_QUEUE_URL", "TELASTO_CONFIG_DIR",
-            "TELASTO_SERVER", "TELASTO_TOKEN")  # fmt: skip
+    keys = (
+        "TELASTO_STORAGE_DIR",
+        "TELASTO_DATABASE_URL",
+        "TELASTO_QUEUE_URL",
+        "TELASTO_CONFIG_DIR",
+        "TELASTO_SERVER",
+        "TELASTO_TOKEN",
+    )
     saved = {key: os.environ.get(key) for key in keys}
     os.environ["TELASTO_STORAGE_DIR"] = str(storage)
     os.environ["TELASTO_CONFIG_DIR"] = str(tmp_path_factory.mktemp("config"))

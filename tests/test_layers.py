@@ -26,8 +26,15 @@ DOMAIN = ("telasto.library", "telasto.studies", "telasto.auth", "telasto.terra",
 HTTP = ("telasto.api", "telasto.cli", *WEB)
 OWN: dict[str, tuple[str, ...]] = {
     # the simulation knows nothing of HTTP, the database, the queue, the design library or the viewer
-    "telasto.sim": ("telasto.db", "telasto_jobs", "telasto.library", "telasto.studies", "telasto.auth",
-                    "telasto.viewer", "sqlalchemy"),  # fmt: skip
+    "telasto.sim": (
+        "telasto.db",
+        "telasto_jobs",
+        "telasto.library",
+        "telasto.studies",
+        "telasto.auth",
+        "telasto.viewer",
+        "sqlalchemy",
+    ),
     # the design library resolves designs into the contract; it never reaches the solver
     "telasto.library": ("telasto.sim", "exudyn", "numba"),
     "telasto.terra": ("telasto.db", "telasto_jobs", "telasto.viewer"),
@@ -35,18 +42,42 @@ OWN: dict[str, tuple[str, ...]] = {
 RULES: dict[str, tuple[str, ...]] = {
     **{layer: (*HTTP, *OWN.get(layer, ())) for layer in DOMAIN},
     # the simulation's contract is a leaf: no solver, no kernels, nothing of the simulation core or above
-    "telasto.sim_contract": ("exudyn", "numba", "telasto.sim", "telasto.library", "telasto.db", "telasto_jobs",
-                             "telasto.viewer", "sqlalchemy", *HTTP),  # fmt: skip
+    "telasto.sim_contract": (
+        "exudyn",
+        "numba",
+        "telasto.sim",
+        "telasto.library",
+        "telasto.db",
+        "telasto_jobs",
+        "telasto.viewer",
+        "sqlalchemy",
+        *HTTP,
+    ),
     # the queue layer is reached through its interface; it does not reach back into the web app or the CLI
-    "telasto_jobs": ("telasto.api", "telasto.cli", "telasto.viewer", "telasto.library", "telasto.sim",
-                     "telasto.studies"),  # fmt: skip
+    "telasto_jobs": (
+        "telasto.api",
+        "telasto.cli",
+        "telasto.viewer",
+        "telasto.library",
+        "telasto.sim",
+        "telasto.studies",
+    ),
     "telasto.viewer": ("telasto.cli", "telasto.api", "telasto.db"),
     # the leaves several layers share import nothing of telasto (the soil: pydantic only)
-    **{leaf: ("telasto", "telasto_jobs", "sqlalchemy", *WEB) for leaf in ("telasto.auth.constants",
-       "telasto.cli.errors", "telasto.terra.soil")},  # fmt: skip
+    **{
+        leaf: ("telasto", "telasto_jobs", "sqlalchemy", *WEB)
+        for leaf in ("telasto.auth.constants", "telasto.cli.errors", "telasto.terra.soil")
+    },
     # the road profile and the placement are numpy geometry: the viewer places a vehicle without the solver
-    **{leaf: ("exudyn", "numba", "telasto.sim.engine") for leaf in ("telasto.sim.vehicle.profile",
-       "telasto.sim.vehicle.placement", "telasto.sim.wrapper", "telasto.sim.wrap_path")},  # fmt: skip
+    **{
+        leaf: ("exudyn", "numba", "telasto.sim.engine")
+        for leaf in (
+            "telasto.sim.vehicle.profile",
+            "telasto.sim.vehicle.placement",
+            "telasto.sim.wrapper",
+            "telasto.sim.wrap_path",
+        )
+    },
 }
 
 # (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
@@ -109,9 +140,17 @@ def test_known_violations_still_exist_so_the_list_only_shrinks() -> None:
 
 
 # what a server without the simulation's solver imports (telasto_jobs.interface validates settings with the leaf)
-WITHOUT_SOLVER = ("telasto.sim_contract.rig", "telasto.sim_contract.vehicle_rig", "telasto.sim_contract.settings",
-                  "telasto.sim_contract.results", "telasto.sim_contract.pitch", "telasto.library.service",
-                  "telasto.library.to_rig", "telasto.library.to_vehicle", "telasto_jobs.interface")  # fmt: skip
+WITHOUT_SOLVER = (
+    "telasto.sim_contract.rig",
+    "telasto.sim_contract.vehicle_rig",
+    "telasto.sim_contract.settings",
+    "telasto.sim_contract.results",
+    "telasto.sim_contract.pitch",
+    "telasto.library.service",
+    "telasto.library.to_rig",
+    "telasto.library.to_vehicle",
+    "telasto_jobs.interface",
+)
 
 
 def _loaded_after_importing(modules: tuple[str, ...], watched: tuple[str, ...]) -> list[str]:
@@ -142,8 +181,13 @@ def test_the_solver_is_selected_when_a_model_module_loads() -> None:
     cpu = Path("/proc/cpuinfo")
     avx2 = cpu.exists() and "avx2" in cpu.read_text()
     for fast, expected in (("0", "exudynCPP"), ("1", "exudynCPPfast" if avx2 else "exudynCPP")):
-        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
-                              env={**env, "TELASTO_EXUDYN_FAST": fast}, timeout=120)  # fmt: skip
+        done = subprocess.run(
+            [sys.executable, "-c", script],
+            capture_output=True,
+            text=True,
+            env={**env, "TELASTO_EXUDYN_FAST": fast},
+            timeout=120,
+        )
         assert done.returncode == 0, done.stderr
         assert done.stdout == expected + "\n"  # Exudyn's announcement of its module is swallowed
 

@@ -58,9 +58,7 @@ class FitRecord:
 
 def with_track_tension(rig: Type1Rig, tension_n: float) -> Type1Rig:
     """The rig with the tensioner's static target tension set (N)."""
-    return rig.model_copy(
-        update={"tensioner": rig.tensioner.model_copy(update={"target_tension_n": tension_n})}
-    )
+    return rig.model_copy(update={"tensioner": rig.tensioner.model_copy(update={"target_tension_n": tension_n})})
 
 
 def torque_at(
@@ -124,9 +122,7 @@ def calibrated_subsystem_spec(record: FitRecord, base: dict[str, object]) -> dic
     if span is not None:
         parameters["track_tension_n"]["range"] = span
     spec["parameters"] = parameters
-    spec["description"] = (
-        f"{spec.get('description', '')} Track tension calibrated to the measured type-1 point."
-    )
+    spec["description"] = f"{spec.get('description', '')} Track tension calibrated to the measured type-1 point."
     return spec
 
 
@@ -180,9 +176,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m telasto.calibrate", description=__doc__)
     parser.add_argument("--end-time", type=float, default=9.0)
     parser.add_argument("--out", type=Path, default=CALIBRATED_DIR)
-    parser.add_argument(
-        "--start", default=None, help="two starting tensions A,B in N (default: the rig's, half)"
-    )
+    parser.add_argument("--start", default=None, help="two starting tensions A,B in N (default: the rig's, half)")
     args = parser.parse_args(argv)
     rig = thesis_type1_rig()
     window = TARGET_WINDOW_S if args.end_time >= 9.0 else (args.end_time * 2 / 3, args.end_time)

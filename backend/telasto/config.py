@@ -48,9 +48,7 @@ class Settings(BaseSettings):
 
     model_config = SettingsConfigDict(env_prefix="TELASTO_", env_file=".env", extra="ignore")
 
-    storage_dir: Path = Field(
-        default_factory=default_storage_dir, description="data folder: database, queue, results"
-    )
+    storage_dir: Path = Field(default_factory=default_storage_dir, description="data folder: database, queue, results")
     database_url: str | None = Field(default=None, description="SQLAlchemy URL; default sqlite under storage_dir")
     queue_url: str | None = Field(
         default=None, description="huey broker: redis://host:port/db for team mode; default SQLite file"

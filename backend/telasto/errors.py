@@ -22,10 +22,18 @@ Loc = Sequence[str | int]
 
 # The problem ``type`` of a refusal that names no more precise one (FastAPI's own 422s carry pydantic's types).
 STATUS_TYPES = {
-    400: "bad_request", 401: "unauthorized", 403: "forbidden", 404: "not_found", 405: "method_not_allowed",
-    409: "conflict", 413: "too_large", 415: "unsupported_media_type", 422: "invalid", 429: "rate_limited",
+    400: "bad_request",
+    401: "unauthorized",
+    403: "forbidden",
+    404: "not_found",
+    405: "method_not_allowed",
+    409: "conflict",
+    413: "too_large",
+    415: "unsupported_media_type",
+    422: "invalid",
+    429: "rate_limited",
     503: "unavailable",
-}  # fmt: skip
+}
 _INDEX = re.compile(r"\[(\d+)\]")
 
 

@@ -49,14 +49,13 @@ def lower_priority(increment: int) -> int:
 def run_worker(settings: Settings, options: WorkerOptions, runner: Runner = simulate_runner) -> None:
     """Consume jobs until SIGINT (finish the running jobs first) or SIGTERM (stop now; leases expire)."""
     sessions = ProcessLocalSessions(settings.resolved_database_url)
-    config = WorkerConfig(
-        lease_s=options.lease_s, heartbeat_s=options.heartbeat_s, max_wall_s=settings.max_wall_time_s
-    )
+    config = WorkerConfig(lease_s=options.lease_s, heartbeat_s=options.heartbeat_s, max_wall_s=settings.max_wall_time_s)
     handler = partial(execute_job, sessions=sessions, runner=runner, config=config)
     queue = make_queue(settings, handler)
     reaper = ReaperThread(sessions, queue, options.reaper_interval_s, options.orphan_grace_s)
-    LOG.info("telasto worker on %s: %d slot(s), lease %.1f s", settings.database_kind, options.concurrency,
-             options.lease_s)  # fmt: skip
+    LOG.info(
+        "telasto worker on %s: %d slot(s), lease %.1f s", settings.database_kind, options.concurrency, options.lease_s
+    )
     try:
         queue.run_consumer(options.concurrency, after_start=reaper.start)
     finally:

@@ -30,9 +30,22 @@ from telasto_jobs.storage import LocalResultStore, ResultKind, ResultStore, load
 from telasto_jobs.versions import exudyn_version, telasto_version
 
 __all__ = [
-    "JobError", "JobForbiddenError", "JobQueue", "Resolver", "cancel", "default_store", "events_after", "get",
-    "library_resolver", "list_jobs", "make_queue", "result_bytes", "submit", "to_public",
-]  # fmt: skip
+    "JobError",
+    "JobForbiddenError",
+    "JobQueue",
+    "Resolver",
+    "cancel",
+    "default_store",
+    "events_after",
+    "get",
+    "library_resolver",
+    "list_jobs",
+    "make_queue",
+    "result_bytes",
+    "submit",
+    "to_public",
+]
+
 
 class JobForbiddenError(JobError):
     """The job (or project) is readable but the principal may not run or cancel jobs in it."""
@@ -71,9 +84,11 @@ def _find_reusable(session: Session, assembly_hash: str, settings_digest: str, p
     query = (
         select(Job)
         .where(
-            Job.assembly_hash == assembly_hash, Job.settings_hash == settings_digest, Job.state == "succeeded",
+            Job.assembly_hash == assembly_hash,
+            Job.settings_hash == settings_digest,
+            Job.state == "succeeded",
             Job.project_id == project_id,
-        )  # fmt: skip
+        )
         .order_by(Job.id.desc())
         .limit(1)
     )
@@ -104,12 +119,27 @@ def submit(
     source = _find_reusable(session, resolved.assembly_hash, digest, project_id) if request.reuse else None
     now = utcnow()
     job = Job(
-        state="queued", priority=request.priority, assembly=request.assembly, revision=resolved.revision,
-        assembly_hash=resolved.assembly_hash, settings=settings, settings_hash=digest, rig=resolved.rig,
-        progress=0.0, sim_time_s=0.0, submitted_by=user, created_at=now, enqueued_at=now,
-        telasto_version=telasto_version(), exudyn_version=exudyn_version(), attempts=0,
-        max_attempts=DEFAULT_MAX_ATTEMPTS, cancel_requested=False, event_seq=0, project_id=project_id,
-    )  # fmt: skip
+        state="queued",
+        priority=request.priority,
+        assembly=request.assembly,
+        revision=resolved.revision,
+        assembly_hash=resolved.assembly_hash,
+        settings=settings,
+        settings_hash=digest,
+        rig=resolved.rig,
+        progress=0.0,
+        sim_time_s=0.0,
+        submitted_by=user,
+        created_at=now,
+        enqueued_at=now,
+        telasto_version=telasto_version(),
+        exudyn_version=exudyn_version(),
+        attempts=0,
+        max_attempts=DEFAULT_MAX_ATTEMPTS,
+        cancel_requested=False,
+        event_seq=0,
+        project_id=project_id,
+    )
     if source is not None:
         _copy_outcome(job, source, now)
     session.add(job)
@@ -143,9 +173,7 @@ def _enqueue(queue: JobQueue, job: Job) -> None:
     try:
         queue.enqueue(job.id, job.priority)
     except Exception:  # broker down: the job row is stored; a reaper re-sends orphaned queued jobs later
-        LOG.exception(
-            "job %s stored but not enqueued; the reaper will enqueue it once the broker is back", job.id
-        )
+        LOG.exception("job %s stored but not enqueued; the reaper will enqueue it once the broker is back", job.id)
 
 
 def _copy_outcome(job: Job, source: Job, now: Any) -> None:
@@ -172,9 +200,7 @@ def cancel(session: Session, job_id: int, user: str) -> Job:
     if not scope_of(session).can(RUN, job.project_id):
         raise JobForbiddenError(f"job {job_id}: {user} cannot cancel jobs of this project")
     if job.state in FINAL_STATES:
-        raise JobConflictError(
-            f"job {job_id} is already {job.state}; only queued or running jobs can be cancelled"
-        )
+        raise JobConflictError(f"job {job_id} is already {job.state}; only queued or running jobs can be cancelled")
     error = f"cancelled by {user} before it started"
     now = utcnow()
     queued = session.execute(
@@ -266,9 +292,7 @@ def result_bytes(
     """The finished job's time series (or poses) as Parquet or CSV (JobConflictError before)."""
     job = get(session, job_id)
     if job.state not in RESULT_STATES:
-        raise JobConflictError(
-            f"job {job_id} is {job.state}; results exist once it has succeeded or diverged"
-        )
+        raise JobConflictError(f"job {job_id} is {job.state}; results exist once it has succeeded or diverged")
     data = load_result(session, store or default_store(), job.reused_from or job.id, kind)
     if data is None:
         raise JobNotFoundError(f"job {job_id}: no stored result")

@@ -43,9 +43,7 @@ def make_huey(settings: Settings) -> Huey:
     if url.startswith(("redis://", "rediss://", "unix://")):
         redis_url, name = split_queue_url(url)
         return PriorityRedisHuey(name, url=redis_url, results=False)
-    raise ValueError(
-        f"TELASTO_QUEUE_URL: unsupported scheme in {url!r}; use redis://host:port/db or leave unset"
-    )
+    raise ValueError(f"TELASTO_QUEUE_URL: unsupported scheme in {url!r}; use redis://host:port/db or leave unset")
 
 
 JobHandler = Callable[[int], Any]

@@ -66,17 +66,13 @@ def reap_expired(session: Session, queue: JobQueue, now: datetime | None = None)
             continue
         repository.append_events(session, job.id, [("state", event)])
         session.commit()
-        {"queued": report.requeued, "failed": report.failed, "cancelled": report.cancelled}[state].append(
-            job.id
-        )
+        {"queued": report.requeued, "failed": report.failed, "cancelled": report.cancelled}[state].append(job.id)
         if state == "queued":
             queue.enqueue(job.id, job.priority)
     return report
 
 
-def reenqueue_orphans(
-    session: Session, queue: JobQueue, grace_s: float, now: datetime | None = None
-) -> list[int]:
+def reenqueue_orphans(session: Session, queue: JobQueue, grace_s: float, now: datetime | None = None) -> list[int]:
     """Queued jobs older than ``grace_s`` while the queue is empty lost their message (e.g. a worker died
     between taking the message and claiming the job): enqueue them again. Commits."""
     if queue.pending_count() > 0:

@@ -47,12 +47,7 @@ def append_events(session: Session, job_id: int, events: Sequence[EventSpec]) ->
 
 
 def events_after(session: Session, job_id: int, seq: int, limit: int = 500) -> list[JobEvent]:
-    query = (
-        select(JobEvent)
-        .where(JobEvent.job_id == job_id, JobEvent.seq > seq)
-        .order_by(JobEvent.seq)
-        .limit(limit)
-    )
+    query = select(JobEvent).where(JobEvent.job_id == job_id, JobEvent.seq > seq).order_by(JobEvent.seq).limit(limit)
     return list(session.execute(query).scalars())
 
 
@@ -93,9 +88,7 @@ def claim(session: Session, job_id: int, owner: str, lease_s: float) -> Job | No
         return None
     job = session.get(Job, job_id, populate_existing=True)
     assert job is not None
-    append_events(
-        session, job_id, [("state", {"state": "running", "attempt": job.attempts, "worker": owner})]
-    )
+    append_events(session, job_id, [("state", {"state": "running", "attempt": job.attempts, "worker": owner})])
     session.commit()
     return job
 
@@ -115,11 +108,7 @@ def renew_lease(session: Session, job_id: int, owner: str, lease_s: float) -> Le
         .values(lease_expires_at=utcnow() + timedelta(seconds=lease_s))
     )
     owned = rowcount(result) == 1
-    cancel = (
-        bool(session.execute(select(Job.cancel_requested).where(Job.id == job_id)).scalar())
-        if owned
-        else False
-    )
+    cancel = bool(session.execute(select(Job.cancel_requested).where(Job.id == job_id)).scalar()) if owned else False
     session.commit()
     return LeaseStatus(owned=owned, cancel_requested=cancel)
 
@@ -131,9 +120,7 @@ class Progress:
     eta_s: float | None
 
 
-def record_progress(
-    session: Session, job_id: int, owner: str, progress: Progress, events: Sequence[EventSpec]
-) -> bool:
+def record_progress(session: Session, job_id: int, owner: str, progress: Progress, events: Sequence[EventSpec]) -> bool:
     """Store progress and its events if ``owner`` still holds the lease; False when it does not. Commits."""
     result = session.execute(
         update(Job)
@@ -191,9 +178,7 @@ def finish(session: Session, job_id: int, owner: str, outcome: Outcome, extra: d
                 created_at=now,
             )
         )
-    append_events(
-        session, job_id, [("state", final_state_event(outcome.state, outcome.summary, outcome.error))]
-    )
+    append_events(session, job_id, [("state", final_state_event(outcome.state, outcome.summary, outcome.error))])
     session.commit()
     return True
 

@@ -37,6 +37,4 @@ def library_resolver(session: Session, assembly: str, revision: int | None) -> R
         raise JobNotFoundError(f"assembly {assembly!r}: {exc}") from exc
     except (LibraryError, ValueError) as exc:  # the design cannot be built: the user's input, not a crash
         raise JobInputError("assembly", f"{assembly!r} cannot be simulated: {exc}") from exc
-    return ResolvedRun(
-        rig=rig.model_dump(mode="json"), revision=int(row.revision), assembly_hash=row.content_hash
-    )
+    return ResolvedRun(rig=rig.model_dump(mode="json"), revision=int(row.revision), assembly_hash=row.content_hash)

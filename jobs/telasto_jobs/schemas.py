@@ -27,9 +27,7 @@ class JobCreate(BaseModel):
     )
     end_time_s: float = Field(gt=0, le=MAX_END_TIME_S)
     window_s: tuple[float, float] | None = Field(default=None, description="evaluation window [a, b] in s")
-    solver: dict[str, Any] | None = Field(
-        default=None, description="extra SimSettings fields (integrator, step)"
-    )
+    solver: dict[str, Any] | None = Field(default=None, description="extra SimSettings fields (integrator, step)")
     priority: int = Field(default=0, ge=-100, le=100, description="higher runs first")
     reuse: bool = Field(default=True, description="reuse the result of an identical finished run")
 

@@ -31,9 +31,7 @@ def encode_series(series: Mapping[str, Any]) -> bytes:
     return _to_parquet(pa.table(columns))
 
 
-def encode_poses(
-    times_s: Any, poses: Any, body_names: list[str] | None = None, body_poses: Any = None
-) -> bytes:
+def encode_poses(times_s: Any, poses: Any, body_names: list[str] | None = None, body_poses: Any = None) -> bytes:
     """Poses in long form: one row per (time, segment) with x_m, z_m, angle_rad (segments (M, N, 3)).
 
     A full-vehicle run adds one row per (time, body) of ``body_poses`` (M, B, 3) with ``segment = -1`` and the

@@ -30,9 +30,7 @@ class StopSignal(Protocol):
 class ProgressPublisher:
     """The ``on_progress`` callback handed to the simulation."""
 
-    def __init__(
-        self, sessions: SessionFactory, job_id: int, owner: str, interval_s: float, stop: StopSignal
-    ) -> None:
+    def __init__(self, sessions: SessionFactory, job_id: int, owner: str, interval_s: float, stop: StopSignal) -> None:
         self.sessions = sessions
         self.job_id = job_id
         self.owner = owner

@@ -91,9 +91,7 @@ class LeaseKeeper(threading.Thread):
         while not self._stop_event.wait(self.config.heartbeat_s):
             try:
                 with self.sessions() as session:
-                    status = repository.renew_lease(
-                        session, self.job_id, self.config.owner, self.config.lease_s
-                    )
+                    status = repository.renew_lease(session, self.job_id, self.config.owner, self.config.lease_s)
             except Exception:  # a database hiccup: keep trying until the lease would have run out
                 LOG.exception("job %s: lease renewal failed", self.job_id)
                 if time.monotonic() - last_ok > self.config.lease_s:

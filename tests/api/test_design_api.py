@@ -40,8 +40,10 @@ def _material(name: str = "test-pair") -> dict[str, Any]:
 
 def _paths(response: Any) -> list[str]:
     """Each problem's ``loc`` as a dotted path (``specs[0].name``)."""
-    return ["".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in problem["loc"]).lstrip(".")
-            for problem in response.json()["detail"]]  # fmt: skip
+    return [
+        "".join(f"[{p}]" if isinstance(p, int) else f".{p}" for p in problem["loc"]).lstrip(".")
+        for problem in response.json()["detail"]
+    ]
 
 
 def test_health(api: TestClient, seeded_engine: Engine) -> None:
@@ -87,9 +89,7 @@ def test_update_revisions_conflict_and_diff(api: TestClient) -> None:
     assert [item["revision"] for item in revisions["items"]] == [1, 2]
     assert api.get("/api/subsystems/thesis-sled-track/revisions/1").json()["spec"]["parameters"] == {}
     diff = api.get("/api/subsystems/thesis-sled-track/diff", params={"from": 1, "to": 2}).json()
-    assert diff["changes"] == [
-        {"path": "parameters.pitch_mm", "from": None, "to": {"value": 72.0, "estimate": "test"}}
-    ]
+    assert diff["changes"] == [{"path": "parameters.pitch_mm", "from": None, "to": {"value": 72.0, "estimate": "test"}}]
     rig = api.get("/api/assemblies/thesis-sled-type1/rig").json()
     assert rig["track"]["pitch_m"] == pytest.approx(0.072)
     old_rig = api.get("/api/assemblies/thesis-sled-type1/rig", params={"revision": 1}).json()
@@ -160,9 +160,7 @@ def test_bad_template_is_422_with_path(api: TestClient, mutate: Any, path: str) 
     spec = api.get("/api/templates/thesis-rear-suspension").json()["spec"]
     spec["name"] = "broken"
     mutate(spec)
-    response = api.post(
-        "/api/templates", content=json.dumps(spec), headers={"content-type": "application/json"}
-    )
+    response = api.post("/api/templates", content=json.dumps(spec), headers={"content-type": "application/json"})
     assert response.status_code == 422, response.text
     assert path in _paths(response)
     assert api.get("/api/templates/broken").status_code == 404

@@ -51,9 +51,10 @@ def test_access_matrix(world: World, role: str) -> None:
 def test_viewer_socket_needs_access(world: World) -> None:
     """The 3D-view websocket relay closes at once for the anonymous and for another project's job."""
     for role in ("anonymous", "revoked", "outsider"):
-        with pytest.raises(WebSocketDisconnect) as closed, world.client(role).websocket_connect(
-            f"/viewer/job/{world.job_id}"
-        ) as socket:
+        with (
+            pytest.raises(WebSocketDisconnect) as closed,
+            world.client(role).websocket_connect(f"/viewer/job/{world.job_id}") as socket,
+        ):
             socket.receive_text()
         assert closed.value.code == 1008, role
 

@@ -68,8 +68,12 @@ def test_cookie_writes_need_a_same_origin_browser(world: World) -> None:
     spec = world.spec_copy("templates")
     bare = browser.post("/api/templates", params=P1, json=spec)
     assert bare.status_code == 403 and bare.json()["detail"][0]["type"] == "csrf"
-    for evil in ({"Origin": "https://evil.example"}, {"Sec-Fetch-Site": "cross-site"},
-                 {"Sec-Fetch-Site": "same-site", "Origin": "http://testserver:9999"}, {"Origin": "null"}):  # fmt: skip
+    for evil in (
+        {"Origin": "https://evil.example"},
+        {"Sec-Fetch-Site": "cross-site"},
+        {"Sec-Fetch-Site": "same-site", "Origin": "http://testserver:9999"},
+        {"Origin": "null"},
+    ):
         assert browser.post("/api/templates", params=P1, json=spec, headers=evil).status_code == 403, evil
     assert browser.get("/api/jobs", params=P1).status_code == 200  # reads need no proof
     same = {**OWN_ORIGIN, "Sec-Fetch-Site": "same-origin"}
@@ -78,7 +82,9 @@ def test_cookie_writes_need_a_same_origin_browser(world: World) -> None:
 
 def test_bearer_requests_are_exempt_from_the_origin_check(world: World) -> None:
     spec = world.spec_copy("templates")
-    answer = world.client("member").post("/api/templates", params=P1, json=spec, headers={"Origin": "https://x.example"})
+    answer = world.client("member").post(
+        "/api/templates", params=P1, json=spec, headers={"Origin": "https://x.example"}
+    )
     assert answer.status_code == 201
 
 
@@ -116,7 +122,8 @@ def test_no_template_holds_an_inline_script_or_style() -> None:
 
 def test_the_relayed_viewer_may_be_framed_by_the_run_page_only(world: World) -> None:
     answer = TestClient(world.app, cookies={SESSION_COOKIE: world.tokens["member"]}).get(
-        f"/viewer/job/{world.job_id}/", params=P1)  # fmt: skip
+        f"/viewer/job/{world.job_id}/", params=P1
+    )
     assert answer.headers["content-security-policy"] == "frame-ancestors 'self'"
     assert answer.headers["x-frame-options"] == "SAMEORIGIN"
 
@@ -131,8 +138,12 @@ def test_owners_read_the_audit_log_of_their_project(world: World) -> None:
     log = world.client("owner").get("/api/audit/p1")
     assert log.status_code == 200
     seen = [(e["event"], e["user_name"], e["client"]) for e in reversed(log.json()["items"])]
-    for wanted in [("login_failed", "mia", "192.0.2.5"), ("login_ok", "mia", "192.0.2.5"),
-                   ("token_created", "mia", None), ("token_revoked", "mia", "192.0.2.5")]:  # fmt: skip
+    for wanted in [
+        ("login_failed", "mia", "192.0.2.5"),
+        ("login_ok", "mia", "192.0.2.5"),
+        ("token_created", "mia", None),
+        ("token_revoked", "mia", "192.0.2.5"),
+    ]:
         assert wanted in seen, wanted
     changes = [e for e in log.json()["items"] if e["event"] == "role_changed" and e["user_name"] == "vic"]
     assert changes[0]["actor"] == "olga" and changes[0]["detail"] == "p1: viewer -> member"

@@ -61,8 +61,11 @@ def test_who_submitted_and_who_cancelled_is_recorded(world: World) -> None:
     cancelled = world.client("member").post(f"/api/jobs/{job_id}/cancel").json()
     assert (cancelled["submitted_by"], cancelled["cancelled_by"], cancelled["state"]) == ("olga", "mia", "cancelled")
     assert cancelled["cancelled_at"] >= cancelled["created_at"]
-    revisions = world.client("viewer").get(f"/api/materials/{world.name('materials')}/revisions",
-                                           params={"project": "p1"}).json()["items"]  # fmt: skip
+    revisions = (
+        world.client("viewer")
+        .get(f"/api/materials/{world.name('materials')}/revisions", params={"project": "p1"})
+        .json()["items"]
+    )
     assert [(r["revision"], r["created_by"]) for r in revisions] == [(1, "olga")]
 
 
@@ -94,16 +97,28 @@ def test_the_worker_stops_a_run_at_the_wall_time_limit(sqlite_engine: Engine) ->
     sessions = session_factory(sqlite_engine)
     now = utcnow()
     with sessions() as session:
-        job = Job(state="queued", assembly="a", revision=1, assembly_hash="h", settings={}, settings_hash="s",
-                  rig={}, submitted_by="mia", created_at=now, enqueued_at=now, telasto_version="t",
-                  exudyn_version="e")  # fmt: skip
+        job = Job(
+            state="queued",
+            assembly="a",
+            revision=1,
+            assembly_hash="h",
+            settings={},
+            settings_hash="s",
+            rig={},
+            submitted_by="mia",
+            created_at=now,
+            enqueued_at=now,
+            telasto_version="t",
+            exudyn_version="e",
+        )
         session.add(job)
         session.commit()
         job_id = job.id
     config = WorkerConfig(max_wall_s=0.2, heartbeat_s=0.05, publish_interval_s=0.05)
     started = time.monotonic()
-    state = execute_job(job_id, sessions, runner=_slow_runner, config=config,
-                        settings_builder=lambda s: s, rig_builder=lambda r: r)  # fmt: skip
+    state = execute_job(
+        job_id, sessions, runner=_slow_runner, config=config, settings_builder=lambda s: s, rig_builder=lambda r: r
+    )
     assert state == "failed" and time.monotonic() - started < 3.0
     with sessions() as session:
         stored = session.get(Job, job_id)

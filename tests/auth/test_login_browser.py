@@ -39,13 +39,34 @@ def team_server(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
         service.set_member(session, Principal("admin", everywhere=True), "default", "mia", "member")
     engine.dispose()
     port = _free_port()
-    env = {**os.environ, "TELASTO_AUTH": "required", "TELASTO_STORAGE_DIR": str(storage), "TELASTO_DATABASE_URL": url,
-           "TELASTO_EMBEDDED_WORKER": "false", "TELASTO_VIEWER_ENABLED": "false"}  # fmt: skip
+    env = {
+        **os.environ,
+        "TELASTO_AUTH": "required",
+        "TELASTO_STORAGE_DIR": str(storage),
+        "TELASTO_DATABASE_URL": url,
+        "TELASTO_EMBEDDED_WORKER": "false",
+        "TELASTO_VIEWER_ENABLED": "false",
+    }
     log = open(storage / "api.log", "wb")  # noqa: SIM115 - closed below, after the server
     server = subprocess.Popen(
-        [sys.executable, "-m", "uvicorn", "telasto.api.app:create_app", "--factory", "--host", "127.0.0.1",
-         "--port", str(port), "--log-level", "warning"], cwd=REPO, env=env, stdout=log, stderr=log,
-    )  # fmt: skip
+        [
+            sys.executable,
+            "-m",
+            "uvicorn",
+            "telasto.api.app:create_app",
+            "--factory",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            str(port),
+            "--log-level",
+            "warning",
+        ],
+        cwd=REPO,
+        env=env,
+        stdout=log,
+        stderr=log,
+    )
     base = f"http://127.0.0.1:{port}"
     try:
         _wait_up(base, server)
@@ -127,8 +148,10 @@ def test_pages_run_under_the_content_security_policy(team_server: str) -> None:
                 page.wait_for_selector("#account .who")
                 assert page.inner_text("#account .who") == "mia", path
             assert not [m for m in messages if "Content Security Policy" in m], messages
-            page.evaluate("document.body.append(Object.assign(document.createElement('script'),"
-                          " {textContent: 'window.injected = 1'}))")  # fmt: skip
+            page.evaluate(
+                "document.body.append(Object.assign(document.createElement('script'),"
+                " {textContent: 'window.injected = 1'}))"
+            )
             page.wait_for_timeout(200)
             assert page.evaluate("window.injected") is None
             assert [m for m in messages if "Content Security Policy" in m]

@@ -34,16 +34,24 @@ def _at_0003(engine: Engine) -> Iterator[Engine]:
 
 
 def _insert_old_rows(engine: Engine) -> None:
-    item = ("INSERT INTO design_items (kind, name, template, latest_revision, created_at, updated_at) "
-            "VALUES (:k, :n, 'x', 1, :t, :t)")  # fmt: skip
-    revision = ("INSERT INTO design_revisions (item_id, revision, content_hash, spec, created_at, created_by) "
-                "VALUES (:i, 1, 'h', '{}', :t, :by)")  # fmt: skip
-    job = ("INSERT INTO jobs (state, priority, assembly, revision, assembly_hash, settings, settings_hash, rig, "
-           "progress, sim_time_s, submitted_by, created_at, enqueued_at, telasto_version, exudyn_version, attempts, "
-           "max_attempts, cancel_requested, event_seq) VALUES ('succeeded', 0, 'mine', 1, 'h', '{}', 's', '{}', "
-           "1, 1, 'alice', :t, :t, 'v', 'v', 1, 3, false, 0)")  # fmt: skip
-    study = ("INSERT INTO studies (name, description, base_assembly, base_revision, spec, settings, speeds_kmh, "
-             "created_by, created_at) VALUES ('s', '', 'mine', 1, '{}', '{}', '[]', 'alice', :t)")  # fmt: skip
+    item = (
+        "INSERT INTO design_items (kind, name, template, latest_revision, created_at, updated_at) "
+        "VALUES (:k, :n, 'x', 1, :t, :t)"
+    )
+    revision = (
+        "INSERT INTO design_revisions (item_id, revision, content_hash, spec, created_at, created_by) "
+        "VALUES (:i, 1, 'h', '{}', :t, :by)"
+    )
+    job = (
+        "INSERT INTO jobs (state, priority, assembly, revision, assembly_hash, settings, settings_hash, rig, "
+        "progress, sim_time_s, submitted_by, created_at, enqueued_at, telasto_version, exudyn_version, attempts, "
+        "max_attempts, cancel_requested, event_seq) VALUES ('succeeded', 0, 'mine', 1, 'h', '{}', 's', '{}', "
+        "1, 1, 'alice', :t, :t, 'v', 'v', 1, 3, false, 0)"
+    )
+    study = (
+        "INSERT INTO studies (name, description, base_assembly, base_revision, spec, settings, speeds_kmh, "
+        "created_by, created_at) VALUES ('s', '', 'mine', 1, '{}', '{}', '[]', 'alice', :t)"
+    )
     with engine.begin() as connection:
         connection.execute(text(item), {"k": "materials", "n": "seeded", "t": NOW})
         connection.execute(text(item), {"k": "materials", "n": "mine", "t": NOW})
@@ -72,15 +80,23 @@ def test_existing_rows_move_to_the_builtin_and_default_projects(old_database: En
     assert moved["items"] == {"seeded": 1, "mine": 2}
     assert moved["jobs"] == [2] and moved["studies"] == [2]
     assert [(pid, name, bool(builtin)) for pid, name, builtin in moved["projects"]] == [  # type: ignore[union-attr]
-        (1, "builtin", True), (2, "default", False)
+        (1, "builtin", True),
+        (2, "default", False),
     ]
     with old_database.begin() as connection:  # the id sequence moved past the fixed ids
-        connection.execute(text("INSERT INTO projects (name, builtin, created_by, created_at) "
-                                "VALUES ('new', false, 'x', :t)"), {"t": NOW})  # fmt: skip
+        connection.execute(
+            text("INSERT INTO projects (name, builtin, created_by, created_at) VALUES ('new', false, 'x', :t)"),
+            {"t": NOW},
+        )
         assert connection.execute(text("SELECT id FROM projects WHERE name = 'new'")).scalar_one() == 3
         # names are unique per project now: the same name may live in two projects
-        connection.execute(text("INSERT INTO design_items (project_id, kind, name, template, latest_revision, "
-                                "created_at, updated_at) VALUES (3, 'materials', 'mine', 'x', 1, :t, :t)"), {"t": NOW})
+        connection.execute(
+            text(
+                "INSERT INTO design_items (project_id, kind, name, template, latest_revision, "
+                "created_at, updated_at) VALUES (3, 'materials', 'mine', 'x', 1, :t, :t)"
+            ),
+            {"t": NOW},
+        )
 
 
 def test_downgrade_and_upgrade_again(old_database: Engine) -> None:
@@ -98,10 +114,20 @@ def test_an_upgrade_from_an_older_revision_keeps_every_revision_and_run(tmp_path
     engine = make_engine(f"sqlite:///{tmp_path / 'older.db'}")
     upgrade_database(engine, "0002_jobs")
     with engine.begin() as connection:
-        connection.execute(text("INSERT INTO design_items (kind, name, template, latest_revision, created_at, "
-                                "updated_at) VALUES ('materials', 'm', 'x', 1, :t, :t)"), {"t": NOW})  # fmt: skip
-        connection.execute(text("INSERT INTO design_revisions (item_id, revision, content_hash, spec, created_at, "
-                                "created_by) VALUES (1, 1, 'h', '{}', :t, 'alice')"), {"t": NOW})  # fmt: skip
+        connection.execute(
+            text(
+                "INSERT INTO design_items (kind, name, template, latest_revision, created_at, "
+                "updated_at) VALUES ('materials', 'm', 'x', 1, :t, :t)"
+            ),
+            {"t": NOW},
+        )
+        connection.execute(
+            text(
+                "INSERT INTO design_revisions (item_id, revision, content_hash, spec, created_at, "
+                "created_by) VALUES (1, 1, 'h', '{}', :t, 'alice')"
+            ),
+            {"t": NOW},
+        )
     upgrade_database(engine)
     with engine.connect() as connection:
         assert connection.execute(text("SELECT count(*) FROM design_revisions")).scalar_one() == 1

@@ -33,10 +33,17 @@ PROTOCOL = f"viser-v{viser.__version__}"
 # viser counts a client as connected (and builds its session) from its first camera report on.
 CAMERA = msgspec.msgpack.encode(
     viser_messages.ViewerCameraMessage(
-        wxyz=(1.0, 0.0, 0.0, 0.0), position=(0.35, -1.75, 0.45), fov=1.0, near=0.01, far=100.0,
-        image_height=600, image_width=800, look_at=(0.7, 0.0, -0.15), up_direction=(0.0, 0.0, 1.0),
+        wxyz=(1.0, 0.0, 0.0, 0.0),
+        position=(0.35, -1.75, 0.45),
+        fov=1.0,
+        near=0.01,
+        far=100.0,
+        image_height=600,
+        image_width=800,
+        look_at=(0.7, 0.0, -0.15),
+        up_direction=(0.0, 0.0, 1.0),
     ).as_serializable_dict()
-)  # fmt: skip
+)
 
 
 def free_port() -> int:
@@ -64,8 +71,9 @@ def stack(seeded_sqlite_engine: Engine, tmp_path: Path) -> Iterator[Stack]:
     world = build_world(seeded_sqlite_engine, tmp_path, port=api_port, viewer_port=free_port())
     handle = viewer_server.start(world.app.state.settings)
     world.app.state.viewer = handle
-    server = uvicorn.Server(uvicorn.Config(world.app, host="127.0.0.1", port=api_port, lifespan="off",
-                                           log_level="warning"))  # fmt: skip
+    server = uvicorn.Server(
+        uvicorn.Config(world.app, host="127.0.0.1", port=api_port, lifespan="off", log_level="warning")
+    )
     thread = threading.Thread(target=server.run, daemon=True)
     thread.start()
     deadline = time.monotonic() + 20
@@ -113,8 +121,12 @@ def test_a_members_view_shows_the_run_of_its_project(stack: Stack) -> None:
 def test_an_outsider_is_refused_by_the_relay_and_gets_nothing_from_the_viser_port(stack: Stack) -> None:
     job = stack.world.job_id
     with pytest.raises(InvalidStatus) as refused:  # closed (1008) before the handshake: HTTP 403
-        connect(stack.relay_url(f"job/{job}"), subprotocols=[PROTOCOL],  # type: ignore[list-item]
-                additional_headers=_cookie(stack, "outsider"), open_timeout=20)  # fmt: skip
+        connect(
+            stack.relay_url(f"job/{job}"),
+            subprotocols=[PROTOCOL],  # type: ignore[list-item]
+            additional_headers=_cookie(stack, "outsider"),
+            open_timeout=20,
+        )
     assert refused.value.response.status_code == 403
     ws, session = _session_of(stack, stack.viser_url(f"job/{job}"), _cookie(stack, "outsider"))
     try:
@@ -149,6 +161,10 @@ def test_an_assembly_of_a_project_opens_in_that_project_only(stack: Stack) -> No
         ws.close()
     for url, role in ((f"assembly/{name}", "viewer"), (f"assembly/{name}?project=p1", "outsider")):
         with pytest.raises(InvalidStatus) as refused:  # not in the default project / not a member of p1
-            connect(stack.relay_url(url), subprotocols=[PROTOCOL],  # type: ignore[list-item]
-                    additional_headers=_cookie(stack, role), open_timeout=20)  # fmt: skip
+            connect(
+                stack.relay_url(url),
+                subprotocols=[PROTOCOL],  # type: ignore[list-item]
+                additional_headers=_cookie(stack, role),
+                open_timeout=20,
+            )
         assert refused.value.response.status_code == 403

@@ -32,16 +32,26 @@ from telasto_jobs.storage import encode_poses, encode_series
 ROLES = ("owner", "member", "viewer", "outsider", "anonymous", "revoked")
 USERS = {"owner": "olga", "member": "mia", "viewer": "vic", "outsider": "nora", "revoked": "rex"}
 KINDS = ("templates", "subsystems", "assemblies", "materials")
-SEED_OF_KIND = {"templates": "rig-type1", "subsystems": "thesis-sled-sprocket", "assemblies": "thesis-sled-type1",
-                "materials": "rubber-on-asphalt"}  # fmt: skip
+SEED_OF_KIND = {
+    "templates": "rig-type1",
+    "subsystems": "thesis-sled-sprocket",
+    "assemblies": "thesis-sled-type1",
+    "materials": "rubber-on-asphalt",
+}
 ADMIN = Principal(name="admin", everywhere=True)
 RUN = {"speed_kmh": 20.0, "end_time_s": 1.0, "reuse": False}
 
 
 def team_app(engine: Engine, tmp_path: Path, **overrides: Any) -> FastAPI:
     """The real app in team mode (``auth=required``) on ``engine``, with a queue under ``tmp_path``."""
-    settings = Settings(storage_dir=tmp_path, auth="required", prepare_database=False, viewer_enabled=False,
-                        embedded_worker=False, **overrides)  # fmt: skip
+    settings = Settings(
+        storage_dir=tmp_path,
+        auth="required",
+        prepare_database=False,
+        viewer_enabled=False,
+        embedded_worker=False,
+        **overrides,
+    )
     app = create_app(settings)
     app.dependency_overrides[get_engine] = lambda: engine
     app.state.telasto_jobs_queue = make_queue(settings)
@@ -90,10 +100,18 @@ class World:
         with self.session() as session:
             source = session.get(Study, self.study_id)
             assert source is not None
-            copy = Study(project_id=source.project_id, name=f"s{uuid.uuid4().hex[:8]}", description="",
-                         base_assembly=source.base_assembly, base_revision=source.base_revision,
-                         spec=source.spec, settings=source.settings, speeds_kmh=list(source.speeds_kmh),
-                         created_by="olga", created_at=source.created_at)  # fmt: skip
+            copy = Study(
+                project_id=source.project_id,
+                name=f"s{uuid.uuid4().hex[:8]}",
+                description="",
+                base_assembly=source.base_assembly,
+                base_revision=source.base_revision,
+                spec=source.spec,
+                settings=source.settings,
+                speeds_kmh=list(source.speeds_kmh),
+                created_by="olga",
+                created_at=source.created_at,
+            )
             session.add(copy)
             session.commit()
             return copy.id
@@ -142,8 +160,12 @@ def _fill_project(world: World) -> None:
         assert response.status_code == 201, response.text
     world.job_id = world.new_job()
     _finish(world, world.job_id)
-    study = {"name": "p1-study", "base": {"assembly": world.name("assemblies")}, "speeds_kmh": [20],
-             "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]}}  # fmt: skip
+    study = {
+        "name": "p1-study",
+        "base": {"assembly": world.name("assemblies")},
+        "speeds_kmh": [20],
+        "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]},
+    }
     response = owner.post("/api/studies", params={"project": "p1"}, json=study)
     assert response.status_code == 201, response.text
     world.study_id = int(response.json()["id"])
@@ -154,7 +176,8 @@ def _finish(world: World, job_id: int) -> None:
     series = encode_series({"time_s": np.arange(3.0), "sprocket_torque_nm": np.ones(3)})
     poses = encode_poses(np.arange(2.0), np.zeros((2, 4, 3)))
     with world.session() as session:
-        session.execute(update(Job).where(Job.id == job_id).values(state="succeeded", progress=1.0,
-                                                                   finished_at=utcnow()))  # fmt: skip
+        session.execute(
+            update(Job).where(Job.id == job_id).values(state="succeeded", progress=1.0, finished_at=utcnow())
+        )
         session.add(JobResult(job_id=job_id, series_parquet=series, poses_parquet=poses, created_at=utcnow()))
         session.commit()

@@ -12,9 +12,20 @@ from telasto.cli.options import parse_speeds, parse_window
 
 # Commands that list or report something; each must offer --json.
 REPORTING = {
-    ("jobs",), ("cancel",), ("run",), ("list",), ("import",), ("simulate",), ("study", "run"), ("study", "list"),
-    ("study", "show"), ("study", "cancel"), ("measured", "list"), ("whoami",), ("terra", "track"),
-}  # fmt: skip
+    ("jobs",),
+    ("cancel",),
+    ("run",),
+    ("list",),
+    ("import",),
+    ("simulate",),
+    ("study", "run"),
+    ("study", "list"),
+    ("study", "show"),
+    ("study", "cancel"),
+    ("measured", "list"),
+    ("whoami",),
+    ("terra", "track"),
+}
 
 
 Command = tuple[tuple[str, ...], argparse.ArgumentParser]
@@ -47,9 +58,7 @@ def test_the_walk_sees_the_whole_tree() -> None:
 
 def test_reporting_commands_take_json() -> None:
     tree = dict(commands(build_parser()))
-    without = [
-        " ".join(path) for path in REPORTING if "--json" not in tree[path]._option_string_actions
-    ]
+    without = [" ".join(path) for path in REPORTING if "--json" not in tree[path]._option_string_actions]
     assert without == []
 
 

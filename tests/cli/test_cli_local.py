@@ -46,9 +46,13 @@ def _spawn(argv: list[str], tmp_path: Path) -> subprocess.Popen[str]:
     env = {key: os.environ[key] for key in ("PATH", "HOME", "LANG") if key in os.environ}
     env.update(PYTHONPATH=OWN_TREE, TELASTO_STORAGE_DIR=str(tmp_path), TELASTO_CONFIG_DIR=str(tmp_path / "config"))
     return subprocess.Popen(
-        [sys.executable, "-m", "telasto.cli", *argv], cwd=tmp_path, env=env, text=True,
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE,
-    )  # fmt: skip
+        [sys.executable, "-m", "telasto.cli", *argv],
+        cwd=tmp_path,
+        env=env,
+        text=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
 
 
 def _interrupt_after(process: subprocess.Popen[str], marker: str, stream_name: str) -> tuple[str, str]:

@@ -35,8 +35,9 @@ def test_the_asset_check_runs_after_uplot_and_before_the_page() -> None:
 def test_the_browser_app_has_one_home_in_frontend() -> None:
     """The pages' JS and CSS and uPlot are served from frontend/static in a checkout; no second copy is tracked."""
     assert config.static_dir() == REPO / "frontend" / "static"
-    tracked = subprocess.run(["git", "ls-files", "*.js", "*.css"], cwd=REPO, capture_output=True, text=True,
-                             check=True).stdout.split()  # fmt: skip
+    tracked = subprocess.run(
+        ["git", "ls-files", "*.js", "*.css"], cwd=REPO, capture_output=True, text=True, check=True
+    ).stdout.split()
     assert tracked and all(name.startswith(("frontend/static/", "tests/")) for name in tracked), tracked
     layout = (REPO / "backend/telasto/api/templates/layout.html").read_text()
     for src in re.findall(r'(?:src|href)="/static/([^"$]+)"', layout):

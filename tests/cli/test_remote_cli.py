@@ -191,17 +191,30 @@ def _plain_env(team: Topology, config_dir: Path) -> dict[str, Any]:
     keep = ("PATH", "HOME", "LANG")
     env = {key: os.environ[key] for key in keep if key in os.environ}
     env.update(
-        PYTHONPATH=OWN_TREE, TELASTO_SERVER=team.base_url, TELASTO_TOKEN=team.token or "",
+        PYTHONPATH=OWN_TREE,
+        TELASTO_SERVER=team.base_url,
+        TELASTO_TOKEN=team.token or "",
         TELASTO_CONFIG_DIR=str(config_dir),
-    )  # fmt: skip
+    )
     return env
 
 
 def test_a_fresh_process_in_an_empty_folder_runs_through_the_server(
     team: Topology, empty_dir: Path, _private_config_dir: Path
 ) -> None:
-    command = [sys.executable, "-m", "telasto.cli", "run", "--assembly", "sled", "--speed-kmh", "15,20",
-               "--end-time", "0.2", "--json"]  # fmt: skip
+    command = [
+        sys.executable,
+        "-m",
+        "telasto.cli",
+        "run",
+        "--assembly",
+        "sled",
+        "--speed-kmh",
+        "15,20",
+        "--end-time",
+        "0.2",
+        "--json",
+    ]
     done = subprocess.run(
         command, cwd=empty_dir, env=_plain_env(team, _private_config_dir), capture_output=True, text=True, timeout=180
     )

@@ -37,8 +37,22 @@ def _run(command: list[str], cwd: Path, timeout_s: float, env: dict[str, str] | 
 def _fill_wheelhouse(wheel: Path, root: Path) -> None:
     """Wheels of every dependency in WHEELHOUSE (kept between runs; the first fills it from the index)."""
     WHEELHOUSE.mkdir(parents=True, exist_ok=True)
-    _run([sys.executable, "-m", "pip", "wheel", "--quiet", "--find-links", str(WHEELHOUSE), "-w", str(WHEELHOUSE),
-          str(wheel)], root, 1800)  # fmt: skip
+    _run(
+        [
+            sys.executable,
+            "-m",
+            "pip",
+            "wheel",
+            "--quiet",
+            "--find-links",
+            str(WHEELHOUSE),
+            "-w",
+            str(WHEELHOUSE),
+            str(wheel),
+        ],
+        root,
+        1800,
+    )
     for stale in WHEELHOUSE.glob("telasto-*.whl"):
         stale.unlink()  # only the wheel just built may be installed
 
@@ -56,8 +70,11 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     root = tmp_path_factory.mktemp("wheel")
     started = time.monotonic()
     _run(["git", "clone", "--quiet", "--no-local", str(REPO), str(root / "src")], root, 120)
-    _run([sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "-w", str(root / "dist"), str(root / "src")],
-         root, 600)  # fmt: skip
+    _run(
+        [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "-w", str(root / "dist"), str(root / "src")],
+        root,
+        600,
+    )
     built = time.monotonic()
     wheel = next((root / "dist").glob("telasto-*.whl"))
     _fill_wheelhouse(wheel, root)
@@ -75,8 +92,13 @@ def served(installed: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterato
     folder = tmp_path_factory.mktemp("empty")
     port = free_port()
     log = open(folder.parent / f"serve-{port}.log", "wb")  # noqa: SIM115 - closed below
-    server = subprocess.Popen([str(installed / "bin" / "telasto"), "serve", "--port", str(port)], cwd=folder,
-                              env=_outside_env(folder.parent), stdout=log, stderr=log)  # fmt: skip
+    server = subprocess.Popen(
+        [str(installed / "bin" / "telasto"), "serve", "--port", str(port)],
+        cwd=folder,
+        env=_outside_env(folder.parent),
+        stdout=log,
+        stderr=log,
+    )
     url = f"http://127.0.0.1:{port}"
     try:
         deadline = time.monotonic() + 180
@@ -99,18 +121,27 @@ def served(installed: Path, tmp_path_factory: pytest.TempPathFactory) -> Iterato
 
 
 def test_the_installed_package_runs_outside_the_checkout(installed: Path) -> None:
-    probe = ("import telasto, telasto.config as c; "
-             "print(telasto.__file__, c.in_checkout(), c.examples_dir(), c.static_dir())")
-    done = subprocess.run([str(installed / "bin" / "python"), "-c", probe], cwd=installed.parent,
-                          env=_outside_env(installed.parent), capture_output=True, text=True, timeout=120)  # fmt: skip
+    probe = (
+        "import telasto, telasto.config as c; "
+        "print(telasto.__file__, c.in_checkout(), c.examples_dir(), c.static_dir())"
+    )
+    done = subprocess.run(
+        [str(installed / "bin" / "python"), "-c", probe],
+        cwd=installed.parent,
+        env=_outside_env(installed.parent),
+        capture_output=True,
+        text=True,
+        timeout=120,
+    )
     module, in_checkout, examples, static = done.stdout.split()
     assert str(installed) in module and str(REPO) not in module and in_checkout == "False"
     assert (Path(examples) / "thesis-sled.yaml").is_file()
     # frontend/static, packaged as telasto/frontend/static: every asset the checkout has, and not its npm files
     assert str(installed) in static and Path(static).parent.name == "frontend"
     shipped = {p.relative_to(static).as_posix() for p in Path(static).rglob("*") if p.is_file()}
-    assert shipped == {p.relative_to(config.static_dir()).as_posix() for p in config.static_dir().rglob("*")
-                       if p.is_file()}  # fmt: skip
+    assert shipped == {
+        p.relative_to(config.static_dir()).as_posix() for p in config.static_dir().rglob("*") if p.is_file()
+    }
     assert not list(Path(static).parent.glob("package*.json")) and not (Path(static).parent / "build.sh").exists()
 
 

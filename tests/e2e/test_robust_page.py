@@ -21,25 +21,73 @@ from testkit.browser_tools import ARTIFACTS, chromium, free_port
 
 pytestmark = pytest.mark.e2e
 ROBUST = {
-    "samples": 16, "seed": 0, "complete": True, "pending_jobs": 0,
+    "samples": 16,
+    "seed": 0,
+    "complete": True,
+    "pending_jobs": 0,
     "rank_by": "power at equal track speed (energy per distance), median paired change",
-    "baseline_band": [{"speed_kmh": 25.0, "median_torque_nm": 12.68, "p05_torque_nm": 12.56, "p95_torque_nm": 12.69,
-                       "median_power_w": 957.0, "p05_power_w": 948.0, "p95_power_w": 958.0},
-                      {"speed_kmh": 50.0, "median_torque_nm": 14.70, "p05_torque_nm": 13.53, "p95_torque_nm": 15.62,
-                       "median_power_w": 2219.0, "p05_power_w": 2042.0, "p95_power_w": 2358.0}],
-    "changes": [
-        {"variant": "9T-104mm", "speed_kmh": 25.0, "n_pairs": 16, "n_left_out": 0, "median_change_pct": -4.6,
-         "p05_change_pct": -7.0, "p95_change_pct": -1.2, "median_change_w": -44.0, "p05_change_w": -66.0,
-         "p95_change_w": -11.0, "p_cheaper": 1.0, "p_dearer": 0.0, "verdict": "cheaper",
-         "drivers": [{"parameter": "materials.rubber-on-steel.mu_dynamic", "rank_correlation": -0.71},
-                     {"parameter": "subsystems.track.parts.segment.mass_kg", "rank_correlation": 0.32}]},
-        {"variant": "ptfe-rail", "speed_kmh": 25.0, "n_pairs": 16, "n_left_out": 0, "median_change_pct": 0.4,
-         "p05_change_pct": -2.0, "p95_change_pct": 2.5, "median_change_w": 4.0, "p05_change_w": -19.0,
-         "p95_change_w": 24.0, "p_cheaper": 0.4375, "p_dearer": 0.5625, "verdict": "undecided", "drivers": []},
+    "baseline_band": [
+        {
+            "speed_kmh": 25.0,
+            "median_torque_nm": 12.68,
+            "p05_torque_nm": 12.56,
+            "p95_torque_nm": 12.69,
+            "median_power_w": 957.0,
+            "p05_power_w": 948.0,
+            "p95_power_w": 958.0,
+        },
+        {
+            "speed_kmh": 50.0,
+            "median_torque_nm": 14.70,
+            "p05_torque_nm": 13.53,
+            "p95_torque_nm": 15.62,
+            "median_power_w": 2219.0,
+            "p05_power_w": 2042.0,
+            "p95_power_w": 2358.0,
+        },
     ],
-    "ranking": [{"variant": "9T-104mm", "mean_median_power_change_pct": -4.6, "speeds": 1},
-                {"variant": "ptfe-rail", "mean_median_power_change_pct": 0.4, "speeds": 1}],
-}  # fmt: skip
+    "changes": [
+        {
+            "variant": "9T-104mm",
+            "speed_kmh": 25.0,
+            "n_pairs": 16,
+            "n_left_out": 0,
+            "median_change_pct": -4.6,
+            "p05_change_pct": -7.0,
+            "p95_change_pct": -1.2,
+            "median_change_w": -44.0,
+            "p05_change_w": -66.0,
+            "p95_change_w": -11.0,
+            "p_cheaper": 1.0,
+            "p_dearer": 0.0,
+            "verdict": "cheaper",
+            "drivers": [
+                {"parameter": "materials.rubber-on-steel.mu_dynamic", "rank_correlation": -0.71},
+                {"parameter": "subsystems.track.parts.segment.mass_kg", "rank_correlation": 0.32},
+            ],
+        },
+        {
+            "variant": "ptfe-rail",
+            "speed_kmh": 25.0,
+            "n_pairs": 16,
+            "n_left_out": 0,
+            "median_change_pct": 0.4,
+            "p05_change_pct": -2.0,
+            "p95_change_pct": 2.5,
+            "median_change_w": 4.0,
+            "p05_change_w": -19.0,
+            "p95_change_w": 24.0,
+            "p_cheaper": 0.4375,
+            "p_dearer": 0.5625,
+            "verdict": "undecided",
+            "drivers": [],
+        },
+    ],
+    "ranking": [
+        {"variant": "9T-104mm", "mean_median_power_change_pct": -4.6, "speeds": 1},
+        {"variant": "ptfe-rail", "mean_median_power_change_pct": 0.4, "speeds": 1},
+    ],
+}
 INKED = """(id) => { const c = document.getElementById(id); const d = c.getContext('2d')
   .getImageData(0, 0, c.width, c.height).data; let n = 0;
   for (let i = 0; i < d.length; i += 4) if (d[i] + d[i + 1] + d[i + 2] < 600) n++; return n; }"""
@@ -72,8 +120,12 @@ def _fulfil(body: dict[str, Any]) -> Any:
 
 
 def test_the_robust_panel_draws_whiskers_and_tornado_and_saves_png(page_server: str) -> None:
-    study = {"name": "robust-page", "base": {"assembly": "thesis-sled-type1"}, "speeds_kmh": [25],
-             "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]}}  # fmt: skip
+    study = {
+        "name": "robust-page",
+        "base": {"assembly": "thesis-sled-type1"},
+        "speeds_kmh": [25],
+        "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]},
+    }
     created = httpx.post(f"{page_server}/api/studies", json=study, timeout=120)  # queued only: no worker here
     assert created.status_code == 201, created.text
     study_id = created.json()["id"]
@@ -102,19 +154,57 @@ def test_the_robust_panel_draws_whiskers_and_tornado_and_saves_png(page_server: 
         page.locator("#robust-panel").screenshot(path=str(ARTIFACTS / "e2e_study_robust.png"))
 
 
-PREDICTION = {"id": 77, "stage": "running", "complete": True, "report": {
-    "id": 77, "assembly": "thesis-sled-type1", "revision": 1, "samples": 8, "seed": 1, "end_time_s": 9.0,
-    "calibrate_to": {"speed_kmh": 25.0, "torque_nm": 12.673}, "speeds": [
-        {"speed_kmh": s, "median_torque_nm": m, "p05_torque_nm": lo, "p95_torque_nm": hi, "median_power_w": 1.0,
-         "p05_power_w": 1.0, "p95_power_w": 1.0, "n_used": 8, "n_failed": 0, "n_unsteady": 0, "n_pending": 0,
-         "sensitivity": [{"parameter": "fitted track_tension_n (calibration)", "rank_correlation": 0.81}]}
-        for s, lo, m, hi in ((10.0, 9.46, 9.91, 10.51), (25.0, 12.56, 12.68, 12.69), (50.0, 13.53, 14.70, 15.62),
-                             (80.0, 15.37, 16.35, 17.65))]}}  # fmt: skip
+PREDICTION = {
+    "id": 77,
+    "stage": "running",
+    "complete": True,
+    "report": {
+        "id": 77,
+        "assembly": "thesis-sled-type1",
+        "revision": 1,
+        "samples": 8,
+        "seed": 1,
+        "end_time_s": 9.0,
+        "calibrate_to": {"speed_kmh": 25.0, "torque_nm": 12.673},
+        "speeds": [
+            {
+                "speed_kmh": s,
+                "median_torque_nm": m,
+                "p05_torque_nm": lo,
+                "p95_torque_nm": hi,
+                "median_power_w": 1.0,
+                "p05_power_w": 1.0,
+                "p95_power_w": 1.0,
+                "n_used": 8,
+                "n_failed": 0,
+                "n_unsteady": 0,
+                "n_pending": 0,
+                "sensitivity": [{"parameter": "fitted track_tension_n (calibration)", "rank_correlation": 0.81}],
+            }
+            for s, lo, m, hi in (
+                (10.0, 9.46, 9.91, 10.51),
+                (25.0, 12.56, 12.68, 12.69),
+                (50.0, 13.53, 14.70, 15.62),
+                (80.0, 15.37, 16.35, 17.65),
+            )
+        ],
+    },
+}
 
 
-STORED = {"id": 5, "name": "engine-side 40 km/h", "description": "", "sensor_side": "engine", "gear_ratio": 2.9,
-          "efficiency": 0.95, "n_samples": 3, "t_start_s": 6.0, "t_end_s": 9.0, "created_by": "local",
-          "created_at": "2026-12-18T00:00:00Z"}  # fmt: skip
+STORED = {
+    "id": 5,
+    "name": "engine-side 40 km/h",
+    "description": "",
+    "sensor_side": "engine",
+    "gear_ratio": 2.9,
+    "efficiency": 0.95,
+    "n_samples": 3,
+    "t_start_s": 6.0,
+    "t_end_s": 9.0,
+    "created_by": "local",
+    "created_at": "2026-12-18T00:00:00Z",
+}
 STORED_SERIES = {"time_s": [6.0, 7.5, 9.0], "speed_kmh": [39.5, 40.0, 40.5], "sprocket_torque_nm": [14.0, 14.2, 14.4]}
 
 
@@ -122,8 +212,13 @@ def test_the_prediction_page_draws_the_band_and_the_measured_point(page_server: 
     """The band, its table, the calibration point, and a stored measurement picked from the list (its mean
     speed and torque drawn as a second measured point, named under the plot)."""
     # a real (queued, never run) ensemble, so that its page is one the user may read; its report is the fixture
-    body = {"assembly": "thesis-sled-type1", "speeds_kmh": [25], "samples": 1, "end_time_s": 1.0,
-            "window_s": [0.5, 1.0]}  # fmt: skip
+    body = {
+        "assembly": "thesis-sled-type1",
+        "speeds_kmh": [25],
+        "samples": 1,
+        "end_time_s": 1.0,
+        "window_s": [0.5, 1.0],
+    }
     created = httpx.post(f"{page_server}/api/ensembles", json=body, timeout=120)
     assert created.status_code == 202, created.text
     ensemble_id = created.json()["id"]

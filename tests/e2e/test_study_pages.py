@@ -146,8 +146,15 @@ def test_validation_page_refuses_a_bad_csv_and_shows_the_error(served: Served, t
 
 def test_a_study_is_cancelled_from_its_page(served: Served, tiny_study: dict[str, Any]) -> None:
     _wait_finished(served, tiny_study["id"])  # one study at a time on the embedded worker
-    view = _create(served, {**STUDY, "name": "e2e-cancel", "speeds_kmh": [12, 18],
-                            "settings": {"end_time_s": 6.0, "window_s": [4.0, 6.0]}})  # fmt: skip
+    view = _create(
+        served,
+        {
+            **STUDY,
+            "name": "e2e-cancel",
+            "speeds_kmh": [12, 18],
+            "settings": {"end_time_s": 6.0, "window_s": [4.0, 6.0]},
+        },
+    )
     with chromium() as browser:
         page = _new_page(browser)
         page.on("dialog", lambda dialog: dialog.accept())
@@ -168,8 +175,10 @@ def test_a_full_study_lays_out_at_1280(served: Served, tiny_study: dict[str, Any
     fake = _full_study_view(study_id)
     with chromium() as browser:
         page = _new_page(browser)
-        page.route(f"**/api/studies/{study_id}", lambda route: route.fulfill(
-            status=200, content_type="application/json", body=json.dumps(fake)))  # fmt: skip
+        page.route(
+            f"**/api/studies/{study_id}",
+            lambda route: route.fulfill(status=200, content_type="application/json", body=json.dumps(fake)),
+        )
         page.goto(f"{served.url}/studies/{study_id}")
         page.locator("#comparison tbody tr").nth(23).wait_for()
         assert page.locator("#study-state.badge.running").count() == 1 and page.locator("#study-cancel").is_visible()
@@ -182,14 +191,15 @@ def test_a_full_study_lays_out_at_1280(served: Served, tiny_study: dict[str, Any
 
 
 BENCH = {  # the benchmark's run 4 (docs/studies.md): baseline torque per speed and each variant's change, %
-    "baseline": (8.571, 12.794, 14.637), "sprocket=8T-92mm,wheels=stock,rail=ptfe-uhmwpe": (-4.3, -2.9, -2.9),
+    "baseline": (8.571, 12.794, 14.637),
+    "sprocket=8T-92mm,wheels=stock,rail=ptfe-uhmwpe": (-4.3, -2.9, -2.9),
     "sprocket=8T-92mm,wheels=big-rear,rail=uhmwpe": (-3.3, -4.6, -5.1),
     "sprocket=8T-92mm,wheels=big-rear,rail=ptfe-uhmwpe": (-7.8, -7.6, -8.4),
     "sprocket=9T-104mm,wheels=stock,rail=uhmwpe": (-1.4, -7.3, -7.8),
     "sprocket=9T-104mm,wheels=stock,rail=ptfe-uhmwpe": (-7.0, -10.7, -11.6),
     "sprocket=9T-104mm,wheels=big-rear,rail=uhmwpe": (-0.2, -6.4, -8.5),
     "sprocket=9T-104mm,wheels=big-rear,rail=ptfe-uhmwpe": (-7.9, -0.3, -12.5),
-}  # fmt: skip
+}
 
 
 def _full_study_view(study_id: int) -> dict[str, Any]:
@@ -205,35 +215,76 @@ def _full_study_view(study_id: int) -> dict[str, Any]:
             sigma = 0.05
             change = None if name == "baseline" else values[s]
             state = "running" if (v, s) == (7, 2) else "succeeded"
-            row = {"variant": name, "speed_kmh": speed, "state": state, "job_id": str(100 + 3 * v + s),
-                   "mean_torque_nm": torque, "torque_sigma_nm": sigma, "power_w": torque * speed / 3.6 / 0.092,
-                   "power_sigma_w": 1.0, "torque_change_pct": change, "torque_change_sigma_pct": 0.8,
-                   "power_change_pct": change, "power_change_sigma_pct": 0.8, "rank_at_speed": 1 + (v + s) % 8,
-                   "significant": None if change is None else abs(change) > 0.8}  # fmt: skip
+            row = {
+                "variant": name,
+                "speed_kmh": speed,
+                "state": state,
+                "job_id": str(100 + 3 * v + s),
+                "mean_torque_nm": torque,
+                "torque_sigma_nm": sigma,
+                "power_w": torque * speed / 3.6 / 0.092,
+                "power_sigma_w": 1.0,
+                "torque_change_pct": change,
+                "torque_change_sigma_pct": 0.8,
+                "power_change_pct": change,
+                "power_change_sigma_pct": 0.8,
+                "rank_at_speed": 1 + (v + s) % 8,
+                "significant": None if change is None else abs(change) > 0.8,
+            }
             if state == "running":
                 row.update(mean_torque_nm=None, power_w=None, torque_change_pct=None, significant=None)
             else:
                 torques.append(torque)
             rows.append(row)
         curves.append({"variant": name, "speed_kmh": speeds[: len(torques)], "mean_torque_nm": torques})
-        ranking.append({"variant": name, "mean_torque_change_pct": 0.0 if name == "baseline" else sum(values) / 3,
-                        "speeds_compared": 3, "significant_at": speeds, "is_baseline": name == "baseline"})  # fmt: skip
+        ranking.append(
+            {
+                "variant": name,
+                "mean_torque_change_pct": 0.0 if name == "baseline" else sum(values) / 3,
+                "speeds_compared": 3,
+                "significant_at": speeds,
+                "is_baseline": name == "baseline",
+            }
+        )
     ranking.sort(key=lambda r: r["mean_torque_change_pct"])
     for rank, entry in enumerate(ranking, start=1):
         entry["rank"] = rank
     counts = {"succeeded": 23, "running": 1}
     return {
-        "id": study_id, "name": "thesis-sled", "description": "sprockets x wheel sizes x rail materials",
-        "base_assembly": "thesis-sled-type1", "base_revision": 1, "speeds_kmh": speeds, "n_variants": 8,
-        "created_by": "e2e", "created_at": "2026-12-13T10:00:00Z", "cancelled_at": None,
+        "id": study_id,
+        "name": "thesis-sled",
+        "description": "sprockets x wheel sizes x rail materials",
+        "base_assembly": "thesis-sled-type1",
+        "base_revision": 1,
+        "speeds_kmh": speeds,
+        "n_variants": 8,
+        "created_by": "e2e",
+        "created_at": "2026-12-13T10:00:00Z",
+        "cancelled_at": None,
         "progress": {"state": "running", "total": 24, "counts": counts, "fraction": 0.97, "finished": 23},
-        "url": f"/studies/{study_id}", "settings": {"end_time_s": 6.0, "window_s": [4.0, 6.0]},
-        "variants": [{"name": n, "source": "grid", "changes": {} if n == "baseline" else {"sprocket.teeth": 9},
-                      "assembly": "thesis-sled-type1", "assembly_revision": 1, "jobs": {}} for n in BENCH],
-        "comparison": {"baseline": "baseline", "speeds_kmh": speeds, "rows": rows, "ranking": ranking,
-                       "curves": curves, "significance_k": 1.0},
+        "url": f"/studies/{study_id}",
+        "settings": {"end_time_s": 6.0, "window_s": [4.0, 6.0]},
+        "variants": [
+            {
+                "name": n,
+                "source": "grid",
+                "changes": {} if n == "baseline" else {"sprocket.teeth": 9},
+                "assembly": "thesis-sled-type1",
+                "assembly_revision": 1,
+                "jobs": {},
+            }
+            for n in BENCH
+        ],
+        "comparison": {
+            "baseline": "baseline",
+            "speeds_kmh": speeds,
+            "rows": rows,
+            "ranking": ranking,
+            "curves": curves,
+            "significance_k": 1.0,
+        },
         "links": {},
-    }  # fmt: skip
+    }
 
 
 TINY_YAML = """# typed in the New study panel: 2 variants x 1 speed of 1 simulated second

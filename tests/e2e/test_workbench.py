@@ -50,13 +50,16 @@ def _wait_healthy(url: str, process: subprocess.Popen[bytes], log: Path) -> None
 
 @pytest.fixture(scope="module")
 def served(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Served]:
-    telasto = shutil.which("telasto") or str(
-        Path(__file__).resolve().parents[2] / ".venv" / "bin" / "telasto"
-    )
+    telasto = shutil.which("telasto") or str(Path(__file__).resolve().parents[2] / ".venv" / "bin" / "telasto")
     storage = tmp_path_factory.mktemp("storage")
     port, viewer_port = free_port(), free_port()
-    env = {**os.environ, "TELASTO_STORAGE_DIR": str(storage), "TELASTO_PORT": str(port),
-           "TELASTO_VIEWER_PORT": str(viewer_port), "TELASTO_HOST": "127.0.0.1"}  # fmt: skip
+    env = {
+        **os.environ,
+        "TELASTO_STORAGE_DIR": str(storage),
+        "TELASTO_PORT": str(port),
+        "TELASTO_VIEWER_PORT": str(viewer_port),
+        "TELASTO_HOST": "127.0.0.1",
+    }
     log = storage / "serve.log"
     with log.open("wb") as out:
         process = subprocess.Popen([telasto, "serve"], env=env, stdout=out, stderr=subprocess.STDOUT)
@@ -89,8 +92,14 @@ def _wait_finished(served: Served, job_id: str) -> dict:
 
 
 def _submit(served: Served, speed_kmh: float, end_time_s: float = RUN_END_S) -> str:
-    body = {"assembly": ASSEMBLY, "revision": None, "speed_kmh": speed_kmh, "end_time_s": end_time_s,
-            "window_s": [end_time_s / 2, end_time_s], "priority": 0}  # fmt: skip
+    body = {
+        "assembly": ASSEMBLY,
+        "revision": None,
+        "speed_kmh": speed_kmh,
+        "end_time_s": end_time_s,
+        "window_s": [end_time_s / 2, end_time_s],
+        "priority": 0,
+    }
     response = httpx.post(f"{served.url}/api/jobs", json=body, timeout=30)
     assert response.status_code == 202, response.text
     return str(response.json()["id"])
@@ -148,10 +157,7 @@ def test_run_from_the_runs_page_reaches_the_end_and_shows_the_track(served: Serv
         job = _wait_finished(served, job_id)
         assert job["state"] == "succeeded", job.get("error")
         page.locator(f'#jobs tr[data-job="{job_id}"][data-state="succeeded"]').wait_for()
-        assert (
-            page.locator(f'#jobs tr[data-job="{job_id}"] [role=progressbar]').get_attribute("aria-valuenow")
-            == "100"
-        )
+        assert page.locator(f'#jobs tr[data-job="{job_id}"] [role=progressbar]').get_attribute("aria-valuenow") == "100"
         screenshot(page, "e2e_runs_finished")
         _check_run_page(page, served, job_id)
 

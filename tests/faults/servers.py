@@ -125,8 +125,18 @@ class PrivateRedis:
 
     def start(self) -> None:
         persistence = ["--appendonly", "yes", "--appendfsync", "always"] if self.appendonly else ["--appendonly", "no"]
-        command = [self.binary, "--port", str(self.port), "--bind", "127.0.0.1", "--dir", str(self.root),
-                   "--save", "", *persistence]  # fmt: skip
+        command = [
+            self.binary,
+            "--port",
+            str(self.port),
+            "--bind",
+            "127.0.0.1",
+            "--dir",
+            str(self.root),
+            "--save",
+            "",
+            *persistence,
+        ]
         log = open(self.root / "server.log", "ab")  # noqa: SIM115 (the child keeps it)
         self.process = subprocess.Popen(command, stdout=log, stderr=log)
         log.close()

@@ -50,10 +50,12 @@ def every_row(url: str) -> dict[str, list[dict[str, Any]]]:
     try:
         with engine.connect() as connection:
             return {
-                table.name: [{k: instant(v) for k, v in row.items()} for row in connection.execute(
-                    select(table).order_by(*table.primary_key.columns)).mappings()]
+                table.name: [
+                    {k: instant(v) for k, v in row.items()}
+                    for row in connection.execute(select(table).order_by(*table.primary_key.columns)).mappings()
+                ]
                 for table in tables()
-            }  # fmt: skip
+            }
     finally:
         engine.dispose()
 

@@ -39,9 +39,12 @@ ORPHAN_GRACE_S = 3.0  # a queued job whose message the broker lost is re-sent af
 @pytest.fixture(scope="module")
 def team(private_postgres: PrivatePostgres, private_redis: PrivateRedis, fault_storage: Path) -> Iterator[Topology]:
     topology = Topology(
-        database_url=private_postgres.url, queue_url=f"{private_redis.url}?name=faults", storage_dir=fault_storage,
-        lease_s=LEASE_S, orphan_grace_s=ORPHAN_GRACE_S,
-    )  # fmt: skip
+        database_url=private_postgres.url,
+        queue_url=f"{private_redis.url}?name=faults",
+        storage_dir=fault_storage,
+        lease_s=LEASE_S,
+        orphan_grace_s=ORPHAN_GRACE_S,
+    )
     try:
         topology.start_api()
         topology.start_worker()
@@ -113,12 +116,18 @@ def assert_database_outage_answers(team: Topology, job_id: int, seconds: float) 
     """For ``seconds``: reads, a submit and the health check all answer 503 naming the database, promptly."""
     deadline = time.monotonic() + seconds
     while time.monotonic() < deadline:
-        for method, path in (("GET", "/api/jobs"), ("GET", f"/api/jobs/{job_id}"), ("POST", "/api/jobs"),
-                             ("GET", "/api/health"), ("GET", "/api/assemblies")):  # fmt: skip
+        for method, path in (
+            ("GET", "/api/jobs"),
+            ("GET", f"/api/jobs/{job_id}"),
+            ("POST", "/api/jobs"),
+            ("GET", "/api/health"),
+            ("GET", "/api/assemblies"),
+        ):
             asked = time.monotonic()
             body = {"assembly": "sled", "speed_kmh": 20.0, "end_time_s": 0.3} if method == "POST" else None
-            answer = httpx.request(method, f"{team.base_url}{path}", json=body, headers=team.headers,
-                                   timeout=HTTP_TIMEOUT_S)  # fmt: skip
+            answer = httpx.request(
+                method, f"{team.base_url}{path}", json=body, headers=team.headers, timeout=HTTP_TIMEOUT_S
+            )
             assert answer.status_code == 503, f"{method} {path}: {answer.status_code} {answer.text}"
             expected = "database: unreachable" if "health" in path else "database: unavailable"
             assert describe(answer.json()["detail"]).startswith(expected)

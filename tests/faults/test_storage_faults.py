@@ -48,8 +48,10 @@ REFUSE_PG = (
     "CREATE TRIGGER refuse_results BEFORE INSERT ON job_results FOR EACH ROW EXECUTE FUNCTION refuse_results()",
 )
 ALLOW_PG = ("DROP TRIGGER refuse_results ON job_results", "DROP FUNCTION refuse_results()")
-REFUSE_SQLITE = ("""CREATE TRIGGER refuse_results BEFORE INSERT ON job_results
-    BEGIN SELECT RAISE(ABORT, 'database or disk is full (simulated)'); END""",)
+REFUSE_SQLITE = (
+    """CREATE TRIGGER refuse_results BEFORE INSERT ON job_results
+    BEGIN SELECT RAISE(ABORT, 'database or disk is full (simulated)'); END""",
+)
 ALLOW_SQLITE = ("DROP TRIGGER refuse_results",)
 
 
@@ -258,10 +260,12 @@ def blocked_result_writers(url: str) -> int:
     engine = create_engine(url)
     try:
         with engine.connect() as connection:
-            return int(connection.exec_driver_sql(
-                "SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock'"
-                " AND query LIKE 'INSERT INTO job_results%%'"
-            ).scalar_one())  # fmt: skip
+            return int(
+                connection.exec_driver_sql(
+                    "SELECT count(*) FROM pg_stat_activity WHERE wait_event_type = 'Lock'"
+                    " AND query LIKE 'INSERT INTO job_results%%'"
+                ).scalar_one()
+            )
     finally:
         engine.dispose()
 
@@ -272,8 +276,9 @@ def test_a_worker_killed_inside_the_final_transaction(
     """A real worker process is held (a table lock) after marking its job and while writing the result, and
     SIGKILLed there: PostgreSQL drops the whole transaction; the next worker runs the job once more."""
     sessions = make_session_factory(private_postgres.url)
-    team = Topology(database_url=private_postgres.url, queue_url=f"{private_redis.url}?name=kill",
-                    storage_dir=tmp_path, lease_s=2.0)  # fmt: skip
+    team = Topology(
+        database_url=private_postgres.url, queue_url=f"{private_redis.url}?name=kill", storage_dir=tmp_path, lease_s=2.0
+    )
     queue = make_queue(Settings(queue_url=team.queue_url))
     holder = create_engine(private_postgres.url).connect()
     try:

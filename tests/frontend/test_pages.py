@@ -20,10 +20,16 @@ def client() -> TestClient:
     return TestClient(app)
 
 
-@pytest.mark.parametrize(("path", "heading"), [
-    ("/", "Design library"), ("/runs", "Runs"), ("/runs/42", "Run"), ("/compare", "Compare runs"),
-    ("/terra", "Terramechanics"),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    ("path", "heading"),
+    [
+        ("/", "Design library"),
+        ("/runs", "Runs"),
+        ("/runs/42", "Run"),
+        ("/compare", "Compare runs"),
+        ("/terra", "Terramechanics"),
+    ],
+)
 def test_pages_render_with_their_module_and_no_cdn(client: TestClient, path: str, heading: str) -> None:
     response = client.get(path)
     assert response.status_code == 200

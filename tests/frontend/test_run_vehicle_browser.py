@@ -55,24 +55,51 @@ def _vehicle_job(job_id: int, terrain: str | None) -> dict[str, Any]:
     result = simulate_vehicle(rig, settings, collect)
     summary = {k: v for k, v in result.summary.items() if not isinstance(v, list)}
     events.append({"kind": "state", "data": {"state": result.status, "progress": 1.0, "summary": summary}})
-    job = {"id": job_id, "state": result.status, "progress": 1.0, "assembly": rig.assembly_name, "revision": 1,
-           "settings": settings.model_dump(mode="json"), "summary": summary}  # fmt: skip
+    job = {
+        "id": job_id,
+        "state": result.status,
+        "progress": 1.0,
+        "assembly": rig.assembly_name,
+        "revision": 1,
+        "settings": settings.model_dump(mode="json"),
+        "summary": summary,
+    }
     csv = parquet_to_csv(encode_series(result.series))
     return {"job": _finite(job), "events": _finite(events), "csv": csv}
 
 
 def _type1_job(job_id: int) -> dict[str, Any]:
     t = np.linspace(0.0, 3.0, 301)
-    samples = {"time_s": t.tolist(), "sprocket_torque_nm": (40 + 5 * np.sin(9 * t)).tolist(),
-               "sprocket_speed_kmh": np.minimum(10, 8 * t).tolist(),
-               "track_speed_kmh": np.minimum(10, 7 * t).tolist()}  # fmt: skip
-    summary = {"status": "succeeded", "mean_torque_nm": 40.2, "torque_spread_nm": 1.1, "power_w": 1200.0,
-               "mean_speed_kmh": 9.9, "sim_time_s": 3.0, "wall_time_s": 4.0}  # fmt: skip
+    samples = {
+        "time_s": t.tolist(),
+        "sprocket_torque_nm": (40 + 5 * np.sin(9 * t)).tolist(),
+        "sprocket_speed_kmh": np.minimum(10, 8 * t).tolist(),
+        "track_speed_kmh": np.minimum(10, 7 * t).tolist(),
+    }
+    summary = {
+        "status": "succeeded",
+        "mean_torque_nm": 40.2,
+        "torque_spread_nm": 1.1,
+        "power_w": 1200.0,
+        "mean_speed_kmh": 9.9,
+        "sim_time_s": 3.0,
+        "wall_time_s": 4.0,
+    }
     settings = {"speed_kmh": 10.0, "end_time_s": 3.0, "window_s": list(WINDOW_S)}
-    job = {"id": job_id, "state": "succeeded", "progress": 1.0, "assembly": "thesis-sled-type1", "revision": 1,
-           "settings": settings, "summary": summary}  # fmt: skip
-    events = [{"kind": "state", "data": {"state": "running"}}, {"kind": "samples", "data": samples},
-              {"kind": "state", "data": {"state": "succeeded", "progress": 1.0, "summary": summary}}]  # fmt: skip
+    job = {
+        "id": job_id,
+        "state": "succeeded",
+        "progress": 1.0,
+        "assembly": "thesis-sled-type1",
+        "revision": 1,
+        "settings": settings,
+        "summary": summary,
+    }
+    events = [
+        {"kind": "state", "data": {"state": "running"}},
+        {"kind": "samples", "data": samples},
+        {"kind": "state", "data": {"state": "succeeded", "progress": 1.0, "summary": summary}},
+    ]
     header = ",".join(samples)
     rows = "\n".join(",".join(str(samples[k][i]) for k in samples) for i in range(len(t)))
     return {"job": job, "events": events, "csv": f"{header}\n{rows}\n".encode()}
@@ -156,10 +183,13 @@ def _open(browser: Any, url: str) -> tuple[Any, list[str]]:
     return page, errors
 
 
-@pytest.mark.parametrize(("job_id", "plots"), [
-    (2, {"attitude": 2, "vspeed": 2, "forces": 4}),
-    (3, {"attitude": 2, "vspeed": 2, "forces": 4, "sinkage": 2}),
-])  # fmt: skip
+@pytest.mark.parametrize(
+    ("job_id", "plots"),
+    [
+        (2, {"attitude": 2, "vspeed": 2, "forces": 4}),
+        (3, {"attitude": 2, "vspeed": 2, "forces": 4, "sinkage": 2}),
+    ],
+)
 def test_a_vehicle_run_shows_its_cards_and_plots(base_url: str, job_id: int, plots: dict[str, int]) -> None:
     with chromium() as browser:
         page, errors = _open(browser, f"{base_url}/runs/{job_id}")

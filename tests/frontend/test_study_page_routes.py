@@ -29,19 +29,32 @@ def db_client(sqlite_engine: Engine) -> Iterator[tuple[TestClient, Engine]]:
 
 def _add_study(engine: Engine) -> int:
     with session_factory(engine)() as session:
-        study = Study(name="wheels", description="", base_assembly="thesis-sled-type1", base_revision=1, spec={},
-                      settings={"end_time_s": 1.0}, speeds_kmh=[25.0], created_by="test",
-                      created_at=datetime.now(UTC))  # fmt: skip
+        study = Study(
+            name="wheels",
+            description="",
+            base_assembly="thesis-sled-type1",
+            base_revision=1,
+            spec={},
+            settings={"end_time_s": 1.0},
+            speeds_kmh=[25.0],
+            created_by="test",
+            created_at=datetime.now(UTC),
+        )
         session.add(study)
         session.commit()
         return int(study.id)
 
 
-@pytest.mark.parametrize(("path", "heading", "module"), [
-    ("/studies", "Design studies", "studies"), ("/validation", "Validation", "validation"),
-])  # fmt: skip
-def test_list_and_validation_pages_render(db_client: tuple[TestClient, Engine], path: str, heading: str,
-                                          module: str) -> None:  # fmt: skip
+@pytest.mark.parametrize(
+    ("path", "heading", "module"),
+    [
+        ("/studies", "Design studies", "studies"),
+        ("/validation", "Validation", "validation"),
+    ],
+)
+def test_list_and_validation_pages_render(
+    db_client: tuple[TestClient, Engine], path: str, heading: str, module: str
+) -> None:
     client, _ = db_client
     response = client.get(path)
     assert response.status_code == 200
@@ -66,8 +79,15 @@ def test_study_page_at_its_stable_url(db_client: tuple[TestClient, Engine]) -> N
 def test_studies_page_has_the_new_study_panel(db_client: tuple[TestClient, Engine]) -> None:
     client, _ = db_client
     html = client.get("/studies").text
-    for part in ('id="new-study"', '<textarea id="spec-text"', 'id="load-example"', 'id="spec-check"',
-                 'id="spec-create"', 'id="spec-confirm-wrap" hidden', 'id="spec-error" role="alert"'):  # fmt: skip
+    for part in (
+        'id="new-study"',
+        '<textarea id="spec-text"',
+        'id="load-example"',
+        'id="spec-check"',
+        'id="spec-create"',
+        'id="spec-confirm-wrap" hidden',
+        'id="spec-error" role="alert"',
+    ):
         assert part in html, part
     assert ">Load the example<" in html and ">Check<" in html and ">Create and run<" in html
 
@@ -75,8 +95,14 @@ def test_studies_page_has_the_new_study_panel(db_client: tuple[TestClient, Engin
 def test_study_page_has_the_add_variants_panel(db_client: tuple[TestClient, Engine]) -> None:
     client, engine = db_client
     html = client.get(f"/studies/{_add_study(engine)}").text
-    for part in ('id="extend-panel"', '<textarea id="extend-text"', 'id="extend-submit"', ">Add and run<",
-                 'id="extend-confirm-wrap" hidden', 'id="extend-error" role="alert"'):  # fmt: skip
+    for part in (
+        'id="extend-panel"',
+        '<textarea id="extend-text"',
+        'id="extend-submit"',
+        ">Add and run<",
+        'id="extend-confirm-wrap" hidden',
+        'id="extend-error" role="alert"',
+    ):
         assert part in html, part
 
 

@@ -75,9 +75,13 @@ def server_url(_seeded_sqlite_file: Path, tmp_path_factory: pytest.TempPathFacto
     folder = tmp_path_factory.mktemp("limits")
     shutil.copyfile(_seeded_sqlite_file, folder / "telasto.db")
     settings = Settings(
-        storage_dir=folder, database_url=f"sqlite:///{folder / 'telasto.db'}", embedded_worker=False,
-        viewer_enabled=False, prepare_database=False, max_body_bytes=LIMIT,
-    )  # fmt: skip
+        storage_dir=folder,
+        database_url=f"sqlite:///{folder / 'telasto.db'}",
+        embedded_worker=False,
+        viewer_enabled=False,
+        prepare_database=False,
+        max_body_bytes=LIMIT,
+    )
     sock = socket.socket()
     sock.bind(("127.0.0.1", 0))
     server = uvicorn.Server(uvicorn.Config(create_app(settings), lifespan="off", log_level="warning"))
@@ -99,11 +103,13 @@ def _chunks(total: int, size: int = 256) -> Iterator[bytes]:
 
 @pytest.mark.parametrize(
     ("path", "content_type"),
-    [("/api/import", "application/yaml"),  # reads the stream itself
-     ("/api/templates", "application/json"),  # FastAPI parses the body
-     ("/api/terra/import", "text/plain"),  # declares no body-size dependency at all
-     ("/api/studies/check", "application/yaml")],
-)  # fmt: skip
+    [
+        ("/api/import", "application/yaml"),  # reads the stream itself
+        ("/api/templates", "application/json"),  # FastAPI parses the body
+        ("/api/terra/import", "text/plain"),  # declares no body-size dependency at all
+        ("/api/studies/check", "application/yaml"),
+    ],
+)
 def test_real_chunked_request_over_the_limit_gets_413(server_url: str, path: str, content_type: str) -> None:
     headers = {"content-type": content_type}
     response = httpx.post(server_url + path, content=_chunks(3 * LIMIT), headers=headers, timeout=20)

@@ -22,6 +22,7 @@ TOO_BIG = [2**31, 2**63]
 def sqlite_client(seeded_sqlite_engine: Any) -> Iterator[Any]:
     """An API client on the seeded SQLite database (for checks whose cause is not the database)."""
     from fastapi.testclient import TestClient
+
     yield TestClient(app_on(seeded_sqlite_engine))
 
 
@@ -33,16 +34,30 @@ def _refused(response: Any, location: str, field: str) -> None:
     assert "less than or equal to 2147483647" in problem["msg"]
 
 
-LIST_URLS = ["/api/templates", "/api/subsystems", "/api/assemblies", "/api/materials", "/api/jobs", "/api/studies",
-             "/api/measurements"]  # fmt: skip
-ID_PATHS = [("/api/jobs/{}", "job_id"), ("/api/jobs/{}/events", "job_id"), ("/api/jobs/{}/results.csv", "job_id"),
-            ("/api/studies/{}", "study_id"), ("/api/studies/{}/comparison.csv", "study_id"),
-            ("/api/measurements/{}", "measurement_id"),
-            ("/api/assemblies/thesis-sled/revisions/{}", "revision")]  # fmt: skip
-REVISION_QUERIES = [("/api/assemblies/thesis-sled/rig", "revision", "revision"),
-                    ("/api/templates/thesis-chassis/export", "revision", "revision"),
-                    ("/api/templates/thesis-chassis/diff?to=1", "from", "from"),
-                    ("/api/jobs/1/events", "after", "after")]  # fmt: skip
+LIST_URLS = [
+    "/api/templates",
+    "/api/subsystems",
+    "/api/assemblies",
+    "/api/materials",
+    "/api/jobs",
+    "/api/studies",
+    "/api/measurements",
+]
+ID_PATHS = [
+    ("/api/jobs/{}", "job_id"),
+    ("/api/jobs/{}/events", "job_id"),
+    ("/api/jobs/{}/results.csv", "job_id"),
+    ("/api/studies/{}", "study_id"),
+    ("/api/studies/{}/comparison.csv", "study_id"),
+    ("/api/measurements/{}", "measurement_id"),
+    ("/api/assemblies/thesis-sled/revisions/{}", "revision"),
+]
+REVISION_QUERIES = [
+    ("/api/assemblies/thesis-sled/rig", "revision", "revision"),
+    ("/api/templates/thesis-chassis/export", "revision", "revision"),
+    ("/api/templates/thesis-chassis/diff?to=1", "from", "from"),
+    ("/api/jobs/1/events", "after", "after"),
+]
 
 
 # One test per family, looping (each test item seeds a database: a loop keeps the module quick).
@@ -111,11 +126,13 @@ RUN = '"assembly": "thesis-sled-type1", "end_time_s": 1'
 
 @pytest.mark.parametrize(
     ("body", "where"),
-    [(f'{{{RUN}, "speed_kmh": NaN}}', "speed_kmh"),  # the 422 echoes the input: it used to fail to write NaN
-     (f'{{{RUN}, "speed_schedule": [[NaN, 10]]}}', "speed_schedule"),  # passed every check, broke the hash
-     (f'{{{RUN}, "speed_kmh": 10, "solver": {{"max_path_deviation_m": Infinity}}}}', "solver.max_path_deviation_m"),
-     (f'{{{RUN}, "speed_kmh": 10, "window_s": [NaN, 1]}}', "window_s")],
-)  # fmt: skip
+    [
+        (f'{{{RUN}, "speed_kmh": NaN}}', "speed_kmh"),  # the 422 echoes the input: it used to fail to write NaN
+        (f'{{{RUN}, "speed_schedule": [[NaN, 10]]}}', "speed_schedule"),  # passed every check, broke the hash
+        (f'{{{RUN}, "speed_kmh": 10, "solver": {{"max_path_deviation_m": Infinity}}}}', "solver.max_path_deviation_m"),
+        (f'{{{RUN}, "speed_kmh": 10, "window_s": [NaN, 1]}}', "window_s"),
+    ],
+)
 def test_non_finite_numbers_in_a_run_request_are_refused(sqlite_client: Any, body: str, where: str) -> None:
     response = _post_text(sqlite_client, "/api/jobs", body)
     assert response.status_code == 422, response.text
@@ -128,12 +145,14 @@ STUDY = '"name": "s", "base": {"assembly": "thesis-sled-type1"}, "speeds_kmh": [
 
 @pytest.mark.parametrize(
     ("body", "where"),
-    [(f'{{{STUDY}, "settings": {{"priority": 1000}}}}', "settings.priority"),  # /check said yes, create said 422
-     (f'{{{STUDY}, "settings": {{"solver": {{"step_s": Infinity}}}}}}', "solver.step_s"),
-     (f'{{{STUDY}, "variants": [{{"name": "v", "changes": {{"track.pitch_mm": NaN}}}}]}}', "variants.0.changes"),
-     (f'{{{STUDY}, "max_jobs": {2**63}}}', "max_jobs"),
-     ("[" * 100_000 + "]" * 100_000, "max_depth")],  # a document limit (safe_docs): a list detail
-)  # fmt: skip
+    [
+        (f'{{{STUDY}, "settings": {{"priority": 1000}}}}', "settings.priority"),  # /check said yes, create said 422
+        (f'{{{STUDY}, "settings": {{"solver": {{"step_s": Infinity}}}}}}', "solver.step_s"),
+        (f'{{{STUDY}, "variants": [{{"name": "v", "changes": {{"track.pitch_mm": NaN}}}}]}}', "variants.0.changes"),
+        (f'{{{STUDY}, "max_jobs": {2**63}}}', "max_jobs"),
+        ("[" * 100_000 + "]" * 100_000, "max_depth"),
+    ],  # a document limit (safe_docs): a list detail
+)
 def test_study_specs_refuse_what_jobs_would_refuse(sqlite_client: Any, body: str, where: str) -> None:
     for url in ("/api/studies/check", "/api/studies"):
         response = _post_text(sqlite_client, url, body)

@@ -31,10 +31,18 @@ HOSTILE = [
 ]
 SECRETS = ("root:x:", "[project]", "[extensions]", "SECRET-MARKER")
 NAMED_ROUTES = [
-    "/api/templates/{}", "/api/templates/{}/export", "/api/subsystems/{}/revisions", "/api/materials/{}",
-    "/api/assemblies/{}/rig", "/api/assemblies/{}/diff?from=1&to=1", "/api/terra/soils/{}",
-    "/api/studies/examples/{}", "/static/{}", "/runs/{}", "/studies/{}",
-]  # fmt: skip
+    "/api/templates/{}",
+    "/api/templates/{}/export",
+    "/api/subsystems/{}/revisions",
+    "/api/materials/{}",
+    "/api/assemblies/{}/rig",
+    "/api/assemblies/{}/diff?from=1&to=1",
+    "/api/terra/soils/{}",
+    "/api/studies/examples/{}",
+    "/static/{}",
+    "/runs/{}",
+    "/studies/{}",
+]
 
 
 def _safe(response: Any) -> None:
@@ -56,6 +64,7 @@ def examples_dir(tmp_path: Path) -> Path:
 @pytest.fixture
 def api(seeded_sqlite_engine: Any, examples_dir: Path) -> Any:
     from fastapi.testclient import TestClient
+
     return TestClient(app_on(seeded_sqlite_engine, overrides={get_examples_dir: lambda: examples_dir}))
 
 

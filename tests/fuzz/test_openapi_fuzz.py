@@ -45,9 +45,11 @@ MAX_EXAMPLES = int(os.environ.get("TELASTO_FUZZ_EXAMPLES", "2"))
 # cross-field or library rules), so a schema-valid request may be refused with 422 naming the rule; for them
 # "valid data is accepted" cannot hold.
 SEMANTIC_RULES = {
-    **{f"{method} /api/{kind}{tail}": "a spec: references resolve in the library, templates check geometry"
-       for kind in ("templates", "subsystems", "assemblies", "materials")
-       for method, tail in (("POST", ""), ("PUT", "/{name}"))},
+    **{
+        f"{method} /api/{kind}{tail}": "a spec: references resolve in the library, templates check geometry"
+        for kind in ("templates", "subsystems", "assemblies", "materials")
+        for method, tail in (("POST", ""), ("PUT", "/{name}"))
+    },
     "POST /api/import": "YAML or JSON text of specs or a bundle",
     "POST /api/jobs": "the window must lie in the run, end_time_s under the server's limit, known solver keys",
     "POST /api/ensembles": "a type-1 assembly of the library, speeds listed once, the window inside the run",
@@ -61,7 +63,7 @@ SEMANTIC_RULES = {
     "POST /api/terra/import": "an Adams .spf / .rdf file's own syntax",
     "GET /api/assemblies/{name}/vehicle-rig": "the named assembly must be a full vehicle (type 2 or 3)",
     "GET /api/assemblies/{name}/rig": "the named assembly must have a type-1 test rig",
-}  # fmt: skip
+}
 
 
 # An unknown request header is ignored, as HTTP wants (proxies add their own); the stream is the one route that

@@ -100,9 +100,13 @@ def token(team_db: tuple[Path, Engine]) -> str:
     derandomize=True,
     deadline=None,
     database=None,
-    suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much, HealthCheck.data_too_large,
-                           HealthCheck.function_scoped_fixture],
-)  # fmt: skip
+    suppress_health_check=[
+        HealthCheck.too_slow,
+        HealthCheck.filter_too_much,
+        HealthCheck.data_too_large,
+        HealthCheck.function_scoped_fixture,
+    ],
+)
 def test_openapi_operation_in_team_mode(case: schemathesis.Case, team_app: FastAPI, token: str) -> None:
     """Any generated request of a logged-in owner: never a server error; a declared answer matches its schema."""
     headers = {"Authorization": f"Bearer {token}"}

@@ -70,8 +70,13 @@ def run(rig: Any, settings: Any, on_progress: Any) -> FakeResult:
             status, diverged_at = "diverged", t_next
             break
         pose_times, frames = _poses(t, t_next)
-        event = FakeProgress(t_next, t_next / end, time.monotonic() - start_wall, _series(t, t_next, speed),
-                             {"times_s": pose_times, "frames": frames})  # fmt: skip
+        event = FakeProgress(
+            t_next,
+            t_next / end,
+            time.monotonic() - start_wall,
+            _series(t, t_next, speed),
+            {"times_s": pose_times, "frames": frames},
+        )
         t = t_next
         if on_progress(event) is False:
             status = "cancelled"
@@ -80,10 +85,13 @@ def run(rig: Any, settings: Any, on_progress: Any) -> FakeResult:
     pose_times, frames = _poses(0.0, t)
     summary = {
         "mean_torque_nm": float(np.mean(series["sprocket_torque_nm"])) if len(series["time_s"]) else 0.0,
-        "torque_spread_nm": 20.0, "mean_speed_kmh": speed, "power_w": 1000.0, "sim_time_s": t,
-        "wall_time_s": time.monotonic() - start_wall, "steps": int(t / 1e-4),
-        "diverged_at_s": diverged_at, "cause": "joint left its path" if diverged_at else None,
-    }  # fmt: skip
-    return FakeResult(
-        status, summary, series, np.asarray(pose_times), np.asarray(frames).reshape(-1, N_SEGMENTS, 3)
-    )
+        "torque_spread_nm": 20.0,
+        "mean_speed_kmh": speed,
+        "power_w": 1000.0,
+        "sim_time_s": t,
+        "wall_time_s": time.monotonic() - start_wall,
+        "steps": int(t / 1e-4),
+        "diverged_at_s": diverged_at,
+        "cause": "joint left its path" if diverged_at else None,
+    }
+    return FakeResult(status, summary, series, np.asarray(pose_times), np.asarray(frames).reshape(-1, N_SEGMENTS, 3))

@@ -42,9 +42,25 @@ def test_submit_returns_202_with_the_public_shape(client: TestClient) -> None:
     response = client.post("/api/jobs", json={**RUN, "priority": 5})
     assert response.status_code == 202
     job = response.json()
-    expected = {"id", "state", "progress", "sim_time_s", "eta_s", "assembly", "revision", "assembly_hash",
-                "settings", "summary", "error", "submitted_by", "created_at", "started_at", "finished_at",
-                "telasto_version", "exudyn_version"}  # fmt: skip
+    expected = {
+        "id",
+        "state",
+        "progress",
+        "sim_time_s",
+        "eta_s",
+        "assembly",
+        "revision",
+        "assembly_hash",
+        "settings",
+        "summary",
+        "error",
+        "submitted_by",
+        "created_at",
+        "started_at",
+        "finished_at",
+        "telasto_version",
+        "exudyn_version",
+    }
     assert expected <= job.keys()
     assert (job["state"], job["submitted_by"], job["revision"], job["priority"]) == ("queued", "local", 2, 5)
     assert job["settings"]["speed_kmh"] == 20.0 and job["created_at"].endswith(("Z", "+00:00"))
@@ -97,9 +113,7 @@ def test_cancel_and_downloads(client: TestClient, sessions: sessionmaker[Session
     assert client.get(f"/api/jobs/{job['id']}").json()["summary"]["sim_time_s"] == pytest.approx(0.3)
 
 
-def test_events_stream_live_and_late_clients_catch_up(
-    client: TestClient, sessions: sessionmaker[Session]
-) -> None:
+def test_events_stream_live_and_late_clients_catch_up(client: TestClient, sessions: sessionmaker[Session]) -> None:
     job = client.post("/api/jobs", json=RUN).json()
     worker = threading.Thread(target=execute_job, args=(job["id"], sessions, fake_run, FAST))
     worker.start()
@@ -113,7 +127,5 @@ def test_events_stream_live_and_late_clients_catch_up(
     assert kinds == {"state", "progress", "samples", "poses"}
     late = parse_sse(client.get(f"/api/jobs/{job['id']}/events", params={"after": 3}).text)
     assert late == live[3:]
-    assert (
-        parse_sse(client.get(f"/api/jobs/{job['id']}/events", params={"after": live[-1]["seq"]}).text) == []
-    )
+    assert parse_sse(client.get(f"/api/jobs/{job['id']}/events", params={"after": live[-1]["seq"]}).text) == []
     assert client.get("/api/jobs/31337/events").status_code == 404

@@ -34,8 +34,7 @@ def test_api_and_workers_share_one_team_configuration(services: dict[str, Any]) 
     for key in ("TELASTO_DATABASE_URL", "TELASTO_QUEUE_URL"):
         assert api[key] == worker[key]
     assert (
-        api["TELASTO_DATABASE_URL"].startswith("postgresql+psycopg://")
-        and "@postgres:" in api["TELASTO_DATABASE_URL"]
+        api["TELASTO_DATABASE_URL"].startswith("postgresql+psycopg://") and "@postgres:" in api["TELASTO_DATABASE_URL"]
     )
     assert worker["TELASTO_QUEUE_URL"].startswith("redis://redis:")
     assert worker["TELASTO_EMBEDDED_WORKER"] == "false"

@@ -85,9 +85,7 @@ def test_cli_reports_bad_input_as_errors(migrated: Settings, capsys: pytest.Capt
 
 def test_cli_runs_the_real_simulation_inline(migrated: Settings, capsys: pytest.CaptureFixture[str]) -> None:
     """``telasto run --inline`` on the seeded thesis sled: library -> job -> Exudyn -> stored results."""
-    status = main(
-        ["run", "--assembly", "thesis-sled-type1", "--speed-kmh", "20", "--end-time", "0.05", "--inline"]
-    )
+    status = main(["run", "--assembly", "thesis-sled-type1", "--speed-kmh", "20", "--end-time", "0.05", "--inline"])
     out = capsys.readouterr().out
     sessions = make_session_factory(migrated.resolved_database_url)
     with sessions() as session:
@@ -108,9 +106,7 @@ def test_result_store_writes_atomically_and_poses_round_trip(tmp_path: Path) -> 
     assert sorted(p.name for p in (tmp_path / "results").iterdir()) == ["7.poses.parquet"]
     table = read_table(store.get(7, "poses") or b"")
     assert table.num_rows == 8 and table.column("segment").to_pylist() == [0, 1, 2, 3] * 2
-    back = np.stack([table.column(c).to_numpy() for c in ("x_m", "z_m", "angle_rad")], axis=1).reshape(
-        2, 4, 3
-    )
+    back = np.stack([table.column(c).to_numpy() for c in ("x_m", "z_m", "angle_rad")], axis=1).reshape(2, 4, 3)
     assert np.array_equal(back, poses)
     assert read_table(encode_poses([], np.zeros((0, 4, 3)))).num_rows == 0
     assert store.get(8, "series") is None
@@ -121,9 +117,7 @@ def test_queue_url_names_a_queue() -> None:
     assert split_queue_url("redis://h:6379/0") == ("redis://h:6379/0", "telasto")
 
 
-def test_serve_embedded_runs_a_library_job_with_exudyn(
-    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
-) -> None:
+def test_serve_embedded_runs_a_library_job_with_exudyn(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
     """What ``telasto serve`` does: the app's start-up migrates, seeds and starts the embedded worker."""
     from fastapi.testclient import TestClient
     from telasto.api.app import create_app
@@ -177,10 +171,7 @@ def test_concurrency_two_runs_jobs_side_by_side_in_two_processes(
 
     with sessions() as session:
         request = JobCreate(assembly="slow", speed_kmh=20.0, end_time_s=1.0, reuse=False)
-        ids = [
-            interface.submit(session, request, "local", queue=queue, resolver=fake_resolver).id
-            for _ in range(4)
-        ]
+        ids = [interface.submit(session, request, "local", queue=queue, resolver=fake_resolver).id for _ in range(4)]
     command = [sys.executable, "-m", "telasto_jobs", "worker", "--concurrency", "2", "--runner", FAKE_RUNNER]
     worker = subprocess.Popen(command, cwd=REPO, env=embedded.worker_environment(jobs_settings))
     try:
@@ -191,16 +182,9 @@ def test_concurrency_two_runs_jobs_side_by_side_in_two_processes(
                     break
             time.sleep(0.1)
         with sessions() as session:
-            runs = [
-                e
-                for i in ids
-                for e in interface.events_after(session, i, 0)
-                if e.data.get("state") == "running"
-            ]
+            runs = [e for i in ids for e in interface.events_after(session, i, 0) if e.data.get("state") == "running"]
     finally:
         worker.send_signal(signal.SIGTERM)
         worker.wait(20)
     assert len(runs) == 4
-    assert (
-        len({run.data["worker"].split(":")[1] for run in runs}) == 2
-    )  # two worker processes shared the jobs
+    assert len({run.data["worker"].split(":")[1] for run in runs}) == 2  # two worker processes shared the jobs

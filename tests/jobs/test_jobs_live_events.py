@@ -40,7 +40,7 @@ def test_streams_share_one_read_per_interval(sessions: sessionmaker[Session], qu
         expected = [(e.seq, e.kind) for e in interface.events_after(session, job_id, 0)]
         state, last, frames = live.batch(session, job_id, 0)
         assert (state, last, [(f["seq"], f["kind"]) for f in frames]) == ("succeeded", len(expected), expected)
-        assert frames[0]["text"].startswith("id: 1\nevent: state\ndata: {\"seq\": 1, ")
+        assert frames[0]["text"].startswith('id: 1\nevent: state\ndata: {"seq": 1, ')
         for seq in (0, 3, last):  # other streams, at or after the window's start, within the interval
             assert [f["seq"] for f in live.batch(session, job_id, seq)[2]] == list(range(seq + 1, last + 1))
         assert live.reads == 1

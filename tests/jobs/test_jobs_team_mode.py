@@ -31,9 +31,7 @@ RUN = {"assembly": "sled", "speed_kmh": 20.0, "end_time_s": 0.3, "reuse": False}
 
 
 @pytest.fixture(scope="module")
-def topology(
-    postgres_url: str, redis_queue_url: str, tmp_path_factory: pytest.TempPathFactory
-) -> Iterator[Topology]:
+def topology(postgres_url: str, redis_queue_url: str, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Topology]:
     storage: Path = tmp_path_factory.mktemp("team")
     team = Topology(database_url=postgres_url, queue_url=redis_queue_url, storage_dir=storage)
     try:
@@ -71,9 +69,7 @@ def wait_until(condition: Any, timeout_s: float, what: str) -> None:
 def running_owners(sessions: sessionmaker[Session], job_id: int) -> list[str]:
     with sessions() as session:
         rows = session.execute(
-            select(JobEvent.data)
-            .where(JobEvent.job_id == job_id, JobEvent.kind == "state")
-            .order_by(JobEvent.seq)
+            select(JobEvent.data).where(JobEvent.job_id == job_id, JobEvent.kind == "state").order_by(JobEvent.seq)
         ).scalars()
         return [data["worker"] for data in rows if data["state"] == "running"]
 
@@ -98,9 +94,7 @@ def test_fifty_jobs_over_two_workers_each_finish_exactly_once(
     assert len(processes) == 2, f"both workers should have worked: {processes}"
 
 
-def test_a_sigkilled_workers_job_completes_on_the_other(
-    topology: Topology, sessions: sessionmaker[Session]
-) -> None:
+def test_a_sigkilled_workers_job_completes_on_the_other(topology: Topology, sessions: sessionmaker[Session]) -> None:
     victim_job = submit(topology, assembly="slow", end_time_s=2.5)["id"]
     wait_until(lambda: job(topology, victim_job)["progress"] > 0.1, 20, "the slow job to run")
     pid = int(running_owners(sessions, victim_job)[0].split(":")[1])
@@ -147,9 +141,7 @@ def test_the_queue_survives_an_api_restart(topology: Topology) -> None:
     wait_until(lambda: all(job(topology, i)["state"] == "succeeded" for i in ids), 60, "the queued jobs")
 
 
-def test_a_library_assembly_is_resolved_and_recorded(
-    topology: Topology, sessions: sessionmaker[Session]
-) -> None:
+def test_a_library_assembly_is_resolved_and_recorded(topology: Topology, sessions: sessionmaker[Session]) -> None:
     from telasto.library import service
 
     submitted = submit(topology, assembly="thesis-sled-type1", reuse=True)

@@ -47,8 +47,11 @@ def test_a_job_runs_streams_and_stores_its_results(sessions: sessionmaker[Sessio
     assert queue.pending_count() == 1
     queued = job_row(sessions, job_id)
     assert (queued.state, queued.submitted_by, queued.revision, queued.settings["window_s"]) == (
-        "queued", "tester", 2, [0.15, 0.3]
-    )  # fmt: skip
+        "queued",
+        "tester",
+        2,
+        [0.15, 0.3],
+    )
     assert queued.telasto_version and queued.exudyn_version and len(queued.assembly_hash) == 64
 
     assert execute_job(job_id, sessions, runner=fake_run, config=FAST) == "succeeded"

@@ -17,8 +17,14 @@ PROBE = "import os; from telasto_jobs.consumer import lower_priority; print(os.n
 def niceness_after(increment: int) -> tuple[int, int]:
     """(niceness before, after) ``lower_priority(increment)`` in a fresh process (niceness cannot be undone)."""
     env = {**os.environ, "PYTHONPATH": child_pythonpath()}
-    out = subprocess.run([sys.executable, "-c", PROBE.format(n=increment)], env=env, capture_output=True,
-                         text=True, check=True, timeout=120).stdout.split()  # fmt: skip
+    out = subprocess.run(
+        [sys.executable, "-c", PROBE.format(n=increment)],
+        env=env,
+        capture_output=True,
+        text=True,
+        check=True,
+        timeout=120,
+    ).stdout.split()
     return int(out[0]), int(out[1])
 
 

@@ -16,6 +16,8 @@ import httpx
 
 REPO = Path(__file__).resolve().parents[2]
 FAKE_RUNNER = "tests.jobs.fake_runner:run"
+
+
 # This checkout's packages first (not whichever checkout the virtualenv was installed from), then the tests.
 def child_pythonpath(code_root: Path = REPO) -> str:
     return os.pathsep.join([str(code_root / "backend"), str(code_root / "jobs"), str(REPO)])
@@ -56,19 +58,32 @@ class Topology:
             env["TELASTO_QUEUE_URL"] = self.queue_url
         env.update(
             TELASTO_DATABASE_URL=self.database_url,
-            TELASTO_STORAGE_DIR=str(self.storage_dir), TELASTO_EMBEDDED_WORKER="false",
+            TELASTO_STORAGE_DIR=str(self.storage_dir),
+            TELASTO_EMBEDDED_WORKER="false",
             TELASTO_FAKE_WALL_PER_STEP=os.environ.get("TELASTO_FAKE_WALL_PER_STEP", "0.01"),
-            PYTHONPATH=child_pythonpath(), TELASTO_VIEWER_ENABLED="false",
+            PYTHONPATH=child_pythonpath(),
+            TELASTO_VIEWER_ENABLED="false",
             TELASTO_MAX_SUBMISSIONS_PER_MINUTE="100000",
-        )  # fmt: skip
+        )
         return env
 
     def _log(self, name: str) -> int:
         return os.open(self.storage_dir / f"{name}.log", os.O_WRONLY | os.O_CREAT | os.O_APPEND, 0o644)
 
     def start_api(self) -> None:
-        command = [sys.executable, "-m", "uvicorn", "tests.jobs.app_factory:create_test_app", "--factory",
-                   "--host", "127.0.0.1", "--port", str(self.port), "--log-level", "warning"]  # fmt: skip
+        command = [
+            sys.executable,
+            "-m",
+            "uvicorn",
+            "tests.jobs.app_factory:create_test_app",
+            "--factory",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            str(self.port),
+            "--log-level",
+            "warning",
+        ]
         if self.token is None and not self.database_url.startswith("sqlite"):
             self.token = team_token(self.database_url)
         log = self._log("api")
@@ -91,8 +106,18 @@ class Topology:
             self.api = None
 
     def start_worker(self) -> subprocess.Popen[bytes]:
-        command = [sys.executable, "-m", "telasto_jobs", "worker", "--lease-seconds", str(self.lease_s),
-                   "--reaper-interval", "0.5", "--orphan-grace", str(self.orphan_grace_s)]  # fmt: skip
+        command = [
+            sys.executable,
+            "-m",
+            "telasto_jobs",
+            "worker",
+            "--lease-seconds",
+            str(self.lease_s),
+            "--reaper-interval",
+            "0.5",
+            "--orphan-grace",
+            str(self.orphan_grace_s),
+        ]
         command += ["--runner", self.runner] if self.runner else []
         log = self._log(f"worker-{len(self.workers)}")
         worker = subprocess.Popen(command, cwd=REPO, env=self.env(), stdout=log, stderr=log)

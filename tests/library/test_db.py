@@ -58,9 +58,7 @@ def test_update_makes_a_new_revision_and_stale_base_is_409(seeded_session: Sessi
     spec["parameters"] = {"teeth": {"value": 10, "estimate": "test"}}
     with pytest.raises(ConflictError, match="stale"):
         service.update(seeded_session, "subsystems", "thesis-sled-sprocket", 1, spec, "bob")
-    assert [
-        r.revision for r in service.list_revisions(seeded_session, "subsystems", "thesis-sled-sprocket")
-    ] == [1, 2]
+    assert [r.revision for r in service.list_revisions(seeded_session, "subsystems", "thesis-sled-sprocket")] == [1, 2]
     first = service.get_revision(seeded_session, "subsystems", "thesis-sled-sprocket", 1)
     assert first.spec.get("parameters") == {}  # revision 1 untouched
     changes = service.diff(seeded_session, "subsystems", "thesis-sled-sprocket", 1, 2)

@@ -32,7 +32,5 @@ def test_bigger_idler_changes_only_the_idler() -> None:
     variant = rig_from_resolved(resolve_assembly(library, "thesis-sled-type1-r100-idler"))
     base = thesis_type1_rig()
     assert {w.name: w.radius_m for w in variant.wheels}["r_wheel"] == pytest.approx(0.100)
-    assert [w for w in variant.wheels if w.name != "r_wheel"] == [
-        w for w in base.wheels if w.name != "r_wheel"
-    ]
+    assert [w for w in variant.wheels if w.name != "r_wheel"] == [w for w in base.wheels if w.name != "r_wheel"]
     assert variant.assembly_hash != base.assembly_hash

@@ -320,9 +320,12 @@ def test_non_finite_sim_settings_are_refused_naming_the_field(data: dict[str, An
 
 @pytest.mark.parametrize(
     "change",
-    [{"max_path_deviation_m": math.inf}, {"progress_interval_s": math.inf},
-     {"speed_kmh": None, "speed_schedule": ((math.nan, 10.0),)}],
-)  # fmt: skip
+    [
+        {"max_path_deviation_m": math.inf},
+        {"progress_interval_s": math.inf},
+        {"speed_kmh": None, "speed_schedule": ((math.nan, 10.0),)},
+    ],
+)
 def test_non_finite_sim_settings_outside_the_bounded_fields_are_refused(change: dict[str, Any]) -> None:
     """Every number of the settings is finite, schedule times included (also refused by api/schemas_jobs.py)."""
     with pytest.raises(ValidationError):

@@ -55,8 +55,10 @@ def test_hostile_documents_are_refused_while_health_answers(served: Served) -> N
     assert poller.worst_s < 1.0, f"/api/health took {poller.worst_s:.2f} s"
 
 
-@pytest.mark.parametrize(("route", "media"), [("/api/studies/check", YAML), ("/api/import", YAML),
-                                              ("/api/import", JSON), ("/api/jobs", JSON)])  # fmt: skip
+@pytest.mark.parametrize(
+    ("route", "media"),
+    [("/api/studies/check", YAML), ("/api/import", YAML), ("/api/import", JSON), ("/api/jobs", JSON)],
+)
 def test_the_time_budget_refuses_a_slow_document_and_health_still_answers(
     serve_with: Any, route: str, media: str
 ) -> None:

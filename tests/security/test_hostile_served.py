@@ -25,14 +25,30 @@ BACKEND = Path(__file__).resolve().parents[2] / "backend"
 def telasto_serve(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     storage = tmp_path_factory.mktemp("served")
     port = free_port()
-    env = {**os.environ, "TELASTO_STORAGE_DIR": str(storage), "TELASTO_EMBEDDED_WORKER": "false",
-           "TELASTO_VIEWER_ENABLED": "false"}  # fmt: skip
+    env = {
+        **os.environ,
+        "TELASTO_STORAGE_DIR": str(storage),
+        "TELASTO_EMBEDDED_WORKER": "false",
+        "TELASTO_VIEWER_ENABLED": "false",
+    }
     env.pop("TELASTO_DATABASE_URL", None)
     env.pop("TELASTO_QUEUE_URL", None)
     log = open(storage / "serve.log", "wb")  # noqa: SIM115 - closed below, after the server
-    server = subprocess.Popen([sys.executable, "-c", "from telasto.cli import main; raise SystemExit(main())",
-                               "serve", "--host", "127.0.0.1", "--port", str(port)],
-                              env=env, stdout=log, stderr=log)  # fmt: skip
+    server = subprocess.Popen(
+        [
+            sys.executable,
+            "-c",
+            "from telasto.cli import main; raise SystemExit(main())",
+            "serve",
+            "--host",
+            "127.0.0.1",
+            "--port",
+            str(port),
+        ],
+        env=env,
+        stdout=log,
+        stderr=log,
+    )
     base = f"http://127.0.0.1:{port}"
     try:
         _wait_up(base, server)
@@ -56,10 +72,14 @@ def _wait_up(base: str, server: subprocess.Popen[bytes]) -> None:
 
 
 def test_a_served_telasto_refuses_the_bomb_and_keeps_answering(telasto_serve: str) -> None:
-    sends = [(route, "application/yaml", "alias_bomb") for route in ("/api/studies", "/api/studies/check",
-                                                                     "/api/import")]  # fmt: skip
-    sends += [("/api/import", "application/json", "flat_json"), ("/api/studies", "application/yaml", "deep_yaml"),
-              ("/api/jobs", "application/json", "deep_json")]  # fmt: skip
+    sends = [
+        (route, "application/yaml", "alias_bomb") for route in ("/api/studies", "/api/studies/check", "/api/import")
+    ]
+    sends += [
+        ("/api/import", "application/json", "flat_json"),
+        ("/api/studies", "application/yaml", "deep_yaml"),
+        ("/api/jobs", "application/json", "deep_json"),
+    ]
     with httpx.Client(base_url=telasto_serve, timeout=30) as client, httpx.Client(base_url=telasto_serve) as health:
         with health_polled(lambda: health.get("/api/health", timeout=5).status_code) as poller:
             for _ in range(3):

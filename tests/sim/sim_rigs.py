@@ -119,9 +119,7 @@ def thesis_like_rig(
             material="uhmw",
             contact=contact(mu=rail_mu),
         ),
-        tensioner=Tensioner(
-            stiffness_n_per_m=3e4, damping_ns_per_m=300.0, travel_m=0.05, target_tension_n=400.0
-        ),
+        tensioner=Tensioner(stiffness_n_per_m=3e4, damping_ns_per_m=300.0, travel_m=0.05, target_tension_n=400.0),
         track=Track(
             n_segments=48,
             pitch_m=0.07264,

@@ -29,8 +29,18 @@ def test_a_torque_that_does_not_rise_with_tension_is_refused() -> None:
 
 
 def test_written_revision_is_a_valid_library_spec_with_its_fit_record(tmp_path: Path) -> None:
-    record = FitRecord("subsystems.x.parameters.track_tension_n", 123.4, 12.673, 12.7, 25.0, (6.0, 9.0), 9.0,
-                       "2026-01-01T00:00:00+00:00", "python -m telasto.calibrate", [(1000.0, 49.0)])
+    record = FitRecord(
+        "subsystems.x.parameters.track_tension_n",
+        123.4,
+        12.673,
+        12.7,
+        25.0,
+        (6.0, 9.0),
+        9.0,
+        "2026-01-01T00:00:00+00:00",
+        "python -m telasto.calibrate",
+        [(1000.0, 49.0)],
+    )
     path = write_calibration(record, tmp_path)
     spec = load_spec_file(path)
     assert spec.parameters["track_tension_n"].value == pytest.approx(123.4)
@@ -42,8 +52,18 @@ def test_written_revision_is_a_valid_library_spec_with_its_fit_record(tmp_path: 
 def test_written_revision_carries_the_tension_span_the_target_uncertainty_allows(tmp_path: Path) -> None:
     """Slope 0.02 Nm/N and a +-2.1 % target of 12.673 Nm: +-0.267 Nm / 0.02 = +-13.3 N around the fit."""
     trace = [(158.2, 12.82), (151.0, 12.676)]
-    record = FitRecord("subsystems.x.parameters.track_tension_n", 151.0, 12.673, 12.676, 25.0, (6.0, 9.0), 9.0,
-                       "2026-01-01T00:00:00+00:00", "python -m telasto.calibrate", trace)
+    record = FitRecord(
+        "subsystems.x.parameters.track_tension_n",
+        151.0,
+        12.673,
+        12.676,
+        25.0,
+        (6.0, 9.0),
+        9.0,
+        "2026-01-01T00:00:00+00:00",
+        "python -m telasto.calibrate",
+        trace,
+    )
     span = load_spec_file(write_calibration(record, tmp_path)).parameters["track_tension_n"].range
     assert span is not None
     half_width = 12.673 * 0.02 / 0.95 / ((12.82 - 12.676) / 7.2)

@@ -84,8 +84,7 @@ def test_the_damping_cap_does_not_follow_the_step(rig: Type1Rig) -> None:
 def test_the_fast_formulation_agrees_with_the_joint_frame_ones_at_low_speed(formulation: str) -> None:
     """At 10 km/h the stretch stays small (tens of micrometres): every formulation gives the same torque."""
     results = {
-        law: simulate(thesis_like_rig(), settings(connection_law=law)).summary
-        for law in ("isotropic", formulation)
+        law: simulate(thesis_like_rig(), settings(connection_law=law)).summary for law in ("isotropic", formulation)
     }
     assert all(r["status"] == "succeeded" for r in results.values())
     fast, reference = (results[k]["mean_torque_nm"] for k in ("isotropic", formulation))

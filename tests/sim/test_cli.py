@@ -61,11 +61,7 @@ def test_short_sweep_prints_json_and_writes_csv(tmp_path: Path, capsys: pytest.C
     summaries = json.loads(capsys.readouterr().out)
     assert rc == 0 and [s["speed_kmh"] for s in summaries] == [10, 20]
     for s in summaries:
-        assert (
-            s["status"] == "succeeded"
-            and s["steps"] > 100
-            and s["sim_time_s"] == pytest.approx(0.2, abs=1e-3)
-        )
+        assert s["status"] == "succeeded" and s["steps"] > 100 and s["sim_time_s"] == pytest.approx(0.2, abs=1e-3)
         assert {"mean_torque_nm", "mean_speed_kmh", "power_w", "wall_time_s"} <= s.keys()
         assert 0.0 < s["build_cpu_s"] < s["cpu_time_s"]  # the build is part of the run's CPU time
         header = Path(s["out"]).read_text().splitlines()[0]

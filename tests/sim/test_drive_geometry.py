@@ -76,10 +76,12 @@ def _tooth_force(depth: float, vn: float = 0.0, vt: float = 0.0) -> tuple[np.nda
     is ``depth`` inside the radius from the tooth's right side at y = 0.5, moving with (vn out, vt up)."""
     r, offset = 0.01, 0.6  # the other edge, 1.2 m behind, is clear of the tooth
     x = 1.0 + r - depth
-    s = np.array([
-        [x - offset, 0.5, 0.0, vn, vt, 0.0, 1.0, 0.0],  # the segment: its +edge at (x, 0.5)
-        [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],  # the sprocket
-    ])  # fmt: skip
+    s = np.array(
+        [
+            [x - offset, 0.5, 0.0, vn, vt, 0.0, 1.0, 0.0],  # the segment: its +edge at (x, 0.5)
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0],  # the sprocket
+        ]
+    )
     out, power = np.zeros(6), np.zeros(2)
     square = np.array([[[0.0, 0.0], [1.0, 0.0], [1.0, 1.0], [0.0, 1.0]]])
     law = np.array([1e7, 1.5, 100.0, 5e-4, 0.6])

@@ -32,8 +32,20 @@ class Chain:
         qt = np.zeros(3 * n) if velocities is None else velocities.ravel()
         s = node_states((poses - self.ref).ravel(), qt, self.ref, np.arange(0, 3 * n, 3, dtype=np.int64))
         out = np.zeros(3 * n)
-        ck.chain_forces(s, out, np.arange(n, dtype=np.int64), self.offsets, HALF, self.params, self.branches,
-                        self.memory, self.clock, t, self.power, new_log(0))  # fmt: skip
+        ck.chain_forces(
+            s,
+            out,
+            np.arange(n, dtype=np.int64),
+            self.offsets,
+            HALF,
+            self.params,
+            self.branches,
+            self.memory,
+            self.clock,
+            t,
+            self.power,
+            new_log(0),
+        )
         return out.reshape(n, 3)
 
 
@@ -73,8 +85,18 @@ def test_hysteretic_joint_takes_what_the_law_loses_and_reports_it(frequency_hz: 
     """Segment 1 of two in-line segments is pulled harmonically along the belt: the work done on the chain
     over a cycle equals the loss the reference law (rubber.BranchState) computes for the two joints' stretch,
     and the power the kernel reports integrates to the same energy (the loss budget closes)."""
-    law = ConnectionLaw((3.0e6,), 0.0, 1.5e5, 0.0, (5.0,), 0.0, loss_model="hysteretic", loss_factor=0.25,
-                        loss_band_hz=(0.5, 2000.0), reference_frequency_hz=5.0)  # fmt: skip
+    law = ConnectionLaw(
+        (3.0e6,),
+        0.0,
+        1.5e5,
+        0.0,
+        (5.0,),
+        0.0,
+        loss_model="hysteretic",
+        loss_factor=0.25,
+        loss_band_hz=(0.5, 2000.0),
+        reference_frequency_hz=5.0,
+    )
     compiled = joint_frame_chain(law, 3.0e6)
     reference = np.array([[0.0, 0.0, 0.0], [2 * HALF, 0.0, 0.0]])
     chain = Chain(reference, compiled.params, compiled.branches)
@@ -99,8 +121,18 @@ def test_hysteretic_joint_takes_what_the_law_loses_and_reports_it(frequency_hz: 
 
 def test_a_repeated_call_at_the_same_time_does_not_advance_the_memory() -> None:
     """Integrator stages or sensors may call twice at one time: the second call gives the same force."""
-    law = ConnectionLaw((3.0e6,), 0.0, 1.5e5, 0.0, (5.0,), 0.0, loss_model="hysteretic", loss_factor=0.25,
-                        loss_band_hz=(0.5, 2000.0), reference_frequency_hz=5.0)  # fmt: skip
+    law = ConnectionLaw(
+        (3.0e6,),
+        0.0,
+        1.5e5,
+        0.0,
+        (5.0,),
+        0.0,
+        loss_model="hysteretic",
+        loss_factor=0.25,
+        loss_band_hz=(0.5, 2000.0),
+        reference_frequency_hz=5.0,
+    )
     compiled = joint_frame_chain(law, 3.0e6)
     chain = Chain(LOOP, compiled.params, compiled.branches)
     chain.forces(LOOP, t=0.0)

@@ -39,8 +39,7 @@ def frictionless(rig: Type1Rig, wheel_mu: float = 0.0, bearing_nm: float = 0.0) 
     )
     slippery = contact(mu=0.0).model_copy(update={"stiction_velocity_m_s": 0.01})
     wheels = tuple(
-        w.model_copy(update={"contact": contact(mu=wheel_mu), "bearing_torque_nm": bearing_nm})
-        for w in rig.wheels
+        w.model_copy(update={"contact": contact(mu=wheel_mu), "bearing_torque_nm": bearing_nm}) for w in rig.wheels
     )
     return rig.model_copy(
         update={
@@ -76,9 +75,7 @@ def test_power_balance_of_the_bearing_losses() -> None:
     assert free.status == braked.status == "succeeded", braked.summary
     s = braked.series
     inside = (s["time_s"] >= 1.4) & (s["time_s"] <= 2.2)
-    losses = sum(
-        bearing * np.mean(np.abs(s[f"{w.name}_speed_rad_s"][inside])) for w in thesis_like_rig().wheels
-    )
+    losses = sum(bearing * np.mean(np.abs(s[f"{w.name}_speed_rad_s"][inside])) for w in thesis_like_rig().wheels)
     assert losses > 50.0  # three wheels roll at ~30 rad/s: the balance is not trivially 0 = 0
     extra = braked.summary["power_w"] - free.summary["power_w"]
     # the rest (~20 %) is the change of the other losses (tooth impacts, holder vibration) with the drag
@@ -134,9 +131,7 @@ def test_static_sag_of_the_upper_span_matches_the_string_estimate() -> None:
         along, offset = rel @ axis, rel @ normal  # the normal left of the forward-running span points down
         in_span = (along > 0.05 * length) & (along < 0.95 * length) & (np.abs(offset) < 0.1)  # upper run only
         order = np.argsort(along[in_span])
-        at = np.interp(
-            [0.15 * length, 0.5 * length, 0.85 * length], along[in_span][order], offset[in_span][order]
-        )
+        at = np.interp([0.15 * length, 0.5 * length, 0.85 * length], along[in_span][order], offset[in_span][order])
         # a parabola of sag s is 0.49 s deeper at mid-span than at 15 % and 85 % (4 * 0.15 * 0.85 = 0.51)
         sags.append(float(at[1] - 0.5 * (at[0] + at[2])) / 0.49)
     sag = float(np.mean(sags))

@@ -44,10 +44,30 @@ def _kernel(
     power = np.zeros(N_POWER) if power is None else power
     bearings = np.zeros((0, 9)) if bearings is None else bearings
     tk.track_forces(
-        displacement.ravel(), velocities.ravel(), reference, np.arange(0, 3 * n, 3, dtype=np.int64), out, seg,
-        offsets, chain, np.array([HALF, RADIUS]), circles, lines, 1, V_REG, weight_n, seg_loads, power, bearings,
-        np.zeros((10, 0)), np.zeros((2, len(seg), 3)), np.zeros(3), 0.0, *tk.no_teeth(), *new_log(0),
-    )  # fmt: skip
+        displacement.ravel(),
+        velocities.ravel(),
+        reference,
+        np.arange(0, 3 * n, 3, dtype=np.int64),
+        out,
+        seg,
+        offsets,
+        chain,
+        np.array([HALF, RADIUS]),
+        circles,
+        lines,
+        1,
+        V_REG,
+        weight_n,
+        seg_loads,
+        power,
+        bearings,
+        np.zeros((10, 0)),
+        np.zeros((2, len(seg), 3)),
+        np.zeros(3),
+        0.0,
+        *tk.no_teeth(),
+        *new_log(0),
+    )
     return out.reshape(n, 3)
 
 
@@ -67,13 +87,18 @@ def _forces(
     ref = np.array(poses, dtype=float)
     seg_arr = np.array(seg if seg is not None else [0], dtype=np.int64)
     return _kernel(
-        ref, np.zeros_like(ref), np.array(velocities, dtype=float), seg_arr,
+        ref,
+        np.zeros_like(ref),
+        np.array(velocities, dtype=float),
+        seg_arr,
         np.array([HALF, *chain]) if chain else np.zeros(0),
         np.array([[*c, SLOT] for c in circles or []], dtype=float).reshape(-1, 8),
-        np.array([[*c, SLOT] for c in lines or []], dtype=float).reshape(-1, 10), weight_n,
-        np.array(seg_loads or np.zeros((len(seg_arr), 3)), dtype=float).reshape(-1, 3), power,
+        np.array([[*c, SLOT] for c in lines or []], dtype=float).reshape(-1, 10),
+        weight_n,
+        np.array(seg_loads or np.zeros((len(seg_arr), 3)), dtype=float).reshape(-1, 3),
+        power,
         None if bearings is None else np.array(bearings, dtype=float).reshape(-1, 9),
-    )  # fmt: skip
+    )
 
 
 def _floor(y: float = 0.0) -> list[float]:
@@ -171,19 +196,30 @@ def _forces_at(poses: np.ndarray, reference: np.ndarray, k: float, kb: float) ->
     """Kernel chain forces of the loop at ``poses``, displaced from ``reference`` (no contacts)."""
     n = len(poses)
     return _kernel(
-        reference, poses - reference, np.zeros((n, 3)), np.arange(n, dtype=np.int64),
-        np.array([HALF, k, 0.0, k, 0.0, kb, 0.0]), np.zeros((0, 8)), np.zeros((0, 10)), 0.0, np.zeros((n, 3)),
-    )  # fmt: skip
+        reference,
+        poses - reference,
+        np.zeros((n, 3)),
+        np.arange(n, dtype=np.int64),
+        np.array([HALF, k, 0.0, k, 0.0, kb, 0.0]),
+        np.zeros((0, 8)),
+        np.zeros((0, 10)),
+        0.0,
+        np.zeros((n, 3)),
+    )
 
 
 def _isotropic_viscous(rig: Type1Rig, settings: SimSettings) -> Type1Rig:
     """The rig with the one law both formulations have: viscous dampers under the explicit cap (100 Ns/m) and
     the shear stiffness equal to the longitudinal secant (the Exudyn-item joint has one stiffness)."""
     law = scaled_law(rig.track.connection, loop_frequency_hz(rig, settings))
-    connection = rig.track.connection.model_copy(update={
-        "loss_model": "viscous", "shear_stiffness_n_per_m": isotropic_joint_stiffness_n_per_m(rig, settings, law),
-        "longitudinal_damping_ns_per_m": 100.0, "shear_damping_ns_per_m": 100.0,
-    })  # fmt: skip
+    connection = rig.track.connection.model_copy(
+        update={
+            "loss_model": "viscous",
+            "shear_stiffness_n_per_m": isotropic_joint_stiffness_n_per_m(rig, settings, law),
+            "longitudinal_damping_ns_per_m": 100.0,
+            "shear_damping_ns_per_m": 100.0,
+        }
+    )
     return rig.model_copy(update={"track": rig.track.model_copy(update={"connection": connection})})
 
 

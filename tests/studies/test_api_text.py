@@ -33,8 +33,11 @@ def test_yaml_body_creates_a_study(api: tuple[TestClient, Engine]) -> None:
     response = client.post("/api/studies", content=SMALL_YAML, headers=YAML_HEADERS)
     assert response.status_code == 201, response.text
     assert response.json()["progress"]["total"] == 4
-    extended = client.post(f"/api/studies/{response.json()['id']}/variants", headers=YAML_HEADERS,
-                           content="variants:\n  - name: teeth9\n    changes: {sprocket.teeth: 9}\n")  # fmt: skip
+    extended = client.post(
+        f"/api/studies/{response.json()['id']}/variants",
+        headers=YAML_HEADERS,
+        content="variants:\n  - name: teeth9\n    changes: {sprocket.teeth: 9}\n",
+    )
     assert extended.status_code == 202, extended.text
     assert extended.json()["progress"]["total"] == 6
 
@@ -46,7 +49,7 @@ def test_yaml_body_creates_a_study(api: tuple[TestClient, Engine]) -> None:
         (
             "name: x\nbase:\n  assembly: thesis-sled-type1\nspeeds_kmh: [10]\nsettings:\n  end_time_s: -1\n",
             "settings.end_time_s (line 6)",
-        ),  # fmt: skip
+        ),
         ("- just\n- a list\n", "expected a mapping"),
         ("", "empty"),
     ],
@@ -113,9 +116,15 @@ def test_examples_are_listed_and_served(api: tuple[TestClient, Engine]) -> None:
 
 @pytest.mark.parametrize(
     "name",
-    ["nope", "..%2F..%2Fpyproject.toml", "%2E%2E%2Fthesis-sled.yaml", "synthetic-engine-side-25kmh.csv",
-     "%2E%2E", "%2Fetc%2Fpasswd"],
-)  # fmt: skip
+    [
+        "nope",
+        "..%2F..%2Fpyproject.toml",
+        "%2E%2E%2Fthesis-sled.yaml",
+        "synthetic-engine-side-25kmh.csv",
+        "%2E%2E",
+        "%2Fetc%2Fpasswd",
+    ],
+)
 def test_example_names_outside_the_folder_are_refused(api: tuple[TestClient, Engine], name: str) -> None:
     client, _ = api
     response = client.get(f"/api/studies/examples/{name}")

@@ -87,8 +87,12 @@ def test_format_table_keeps_whole_names() -> None:
 
 def _budget(motor: float, bending: float, rail: float, kinetic: float = 0.0) -> dict[str, object]:
     mech = {"belt_bending": bending, "rail:friction": rail}
-    return {"motor_w": motor, "mechanisms_w": mech, "stored_change_w": kinetic,
-            "remainder_w": motor - bending - rail - kinetic}  # fmt: skip
+    return {
+        "motor_w": motor,
+        "mechanisms_w": mech,
+        "stored_change_w": kinetic,
+        "remainder_w": motor - bending - rail - kinetic,
+    }
 
 
 def test_comparison_says_which_mechanisms_a_variant_changed_and_by_how_many_watts() -> None:

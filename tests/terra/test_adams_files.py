@@ -45,9 +45,7 @@ def test_figure32_flat_road() -> None:
 
 def test_units_block_converts_to_si() -> None:
     text = example_text("hard_soil.spf").replace("LENGTH = 'meter'", "LENGTH = 'mm'")
-    text = text.replace("FORCE = 'newton'", "FORCE = 'kilo_newton'").replace(
-        "TIME = 'second'", "TIME = 'millisecond'"
-    )
+    text = text.replace("FORCE = 'newton'", "FORCE = 'kilo_newton'").replace("TIME = 'second'", "TIME = 'millisecond'")
     soil = read_hard_soil(parse_teim_orbit(text))
     assert soil.stiffness_n_per_m == pytest.approx(200000.0 * 1e3 / 1e-3)  # kN/mm -> N/m: x 1e6
     assert soil.damping_n_s_per_m == pytest.approx(2000.0 * 1e3 * 1e-3 / 1e-3)  # kN ms/mm -> N s/m: x 1e3

@@ -81,9 +81,7 @@ def test_case_file_and_curve(
 ) -> None:  # type: ignore[no-untyped-def]
     path = tmp_path / "case.json"
     path.write_text(json.dumps(CASE), encoding="utf-8")
-    code, out, _ = run_cli(
-        monkeypatch, capsys, ["terra", "curve", "--json", "--case", str(path), "--points", "6"]
-    )
+    code, out, _ = run_cli(monkeypatch, capsys, ["terra", "curve", "--json", "--case", str(path), "--points", "6"])
     assert code == 0
     library = slip_curve(CurveCase.model_validate({**CASE, "slip_points": 6})).model_dump()
     response = client.post("/api/terra/curve", json={**CASE, "slip_points": 6})
@@ -118,9 +116,7 @@ def test_cli_missing_case_file(monkeypatch: pytest.MonkeyPatch, capsys: pytest.C
     assert code == 2 and "--case: cannot read /nonexistent/case.json" in err
 
 
-def test_cli_soils_and_import(
-    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path
-) -> None:  # type: ignore[no-untyped-def]
+def test_cli_soils_and_import(monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str], tmp_path) -> None:  # type: ignore[no-untyped-def]
     code, out, _ = run_cli(monkeypatch, capsys, ["terra", "soils", "--json"])
     assert code == 0 and "swedish-snow" in {entry["name"] for entry in json.loads(out)}
     code, out, _ = run_cli(monkeypatch, capsys, ["terra", "soils", "swedish-snow"])
@@ -132,9 +128,7 @@ def test_cli_soils_and_import(
 
 
 def test_api_bad_input_is_422_naming_the_key(client: TestClient) -> None:
-    response = client.post(
-        "/api/terra/track", json={**CASE, "soil": {**CASE["soil"], "friction_angle_deg": 95}}
-    )
+    response = client.post("/api/terra/track", json={**CASE, "soil": {**CASE["soil"], "friction_angle_deg": 95}})
     assert response.status_code == 422
     assert response.json()["detail"][0]["loc"] == ["body", "soil", "friction_angle_deg"]
     response = client.post("/api/terra/track", json={**CASE, "max_sinkage_m": 0.01})
@@ -156,9 +150,7 @@ def test_api_soils_and_import(client: TestClient) -> None:
     response = client.post("/api/terra/import", content=text, headers={"content-type": "text/plain"})
     assert response.status_code == 200
     assert response.json()["hard_soil"]["dynamic_friction"] == 0.7
-    response = client.post(
-        "/api/terra/import", content="[A]\nX = 1\nX = 2\n", headers={"content-type": "text/plain"}
-    )
+    response = client.post("/api/terra/import", content="[A]\nX = 1\nX = 2\n", headers={"content-type": "text/plain"})
     assert response.status_code == 400
     refused = response.json()["detail"][0]
     assert refused["ctx"] == {"line": 3} and refused["msg"] == "X repeated in [A] (first on line 2)"

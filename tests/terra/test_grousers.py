@@ -24,15 +24,11 @@ def test_passive_pressure_eq15() -> None:
 
 def test_grouser_force_eq16_by_hand_and_as_the_integral_of_eq15() -> None:
     # 0.5 * 1000 * 0.1^2 * 3 + 500 * 0.1 * 3 + 2 * 100 * 0.1 * sqrt 3 = 15 + 150 + 34.641016 = 199.641016 N/m
-    assert gr.grouser_force_per_width_n_per_m(0.1, 1000.0, 500.0, 100.0, PHI_30) == pytest.approx(
-        199.641016, rel=1e-8
-    )
+    assert gr.grouser_force_per_width_n_per_m(0.1, 1000.0, 500.0, 100.0, PHI_30) == pytest.approx(199.641016, rel=1e-8)
     nodes, weights = np.polynomial.legendre.leggauss(8)
     z = 0.05 * (nodes + 1.0)
     integral = 0.05 * float(np.sum(weights * gr.passive_pressure_pa(z, 1000.0, 500.0, 100.0, PHI_30)))
-    assert gr.grouser_force_per_width_n_per_m(0.1, 1000.0, 500.0, 100.0, PHI_30) == pytest.approx(
-        integral, rel=1e-12
-    )
+    assert gr.grouser_force_per_width_n_per_m(0.1, 1000.0, 500.0, 100.0, PHI_30) == pytest.approx(integral, rel=1e-12)
 
 
 def test_bulldozing_length_limit_eq17() -> None:

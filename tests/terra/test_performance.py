@@ -60,17 +60,13 @@ def test_mass_and_force_give_the_same_case() -> None:
 
 
 def test_weight_balance_pressure_times_area_carries_the_load() -> None:
-    result = track_performance(
-        TrackCase.model_validate(case(load_n=3000.0, width_m=0.5, contact_length_m=3.0))
-    )
+    result = track_performance(TrackCase.model_validate(case(load_n=3000.0, width_m=0.5, contact_length_m=3.0)))
     assert result.pressure_pa * 0.5 * 3.0 == pytest.approx(3000.0, rel=1e-12)
 
 
 def test_grouser_outputs() -> None:
     result = track_performance(
-        TrackCase.model_validate(
-            case(grouser_height_m=0.03, grouser_spacing_m=0.0762, soil_unit_weight_n_m3=2000.0)
-        )
+        TrackCase.model_validate(case(grouser_height_m=0.03, grouser_spacing_m=0.0762, soil_unit_weight_n_m3=2000.0))
     )
     n_phi = math.tan(math.radians(45 + 20.7 / 2)) ** 2  # 2.0925
     # 0.5 * 2000 * 0.03^2 * N_phi + 2452.5 * 0.03 * N_phi + 2 * 6000 * 0.03 * sqrt(N_phi)

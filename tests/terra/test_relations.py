@@ -69,9 +69,7 @@ def test_mohr_coulomb_eq9() -> None:
 def test_janosi_hanamoto_eq10() -> None:
     # at j = K: 3000 * (1 - e^-1) = 3000 * 0.6321205588 = 1896.3616765 Pa; j = 0 -> 0; j >> K -> 3000
     phi = math.radians(45.0)
-    assert rel.janosi_hanamoto_shear_pa(2000.0, 0.01, 1000.0, phi, 0.01) == pytest.approx(
-        1896.3616765, rel=1e-9
-    )
+    assert rel.janosi_hanamoto_shear_pa(2000.0, 0.01, 1000.0, phi, 0.01) == pytest.approx(1896.3616765, rel=1e-9)
     assert rel.janosi_hanamoto_shear_pa(2000.0, 0.0, 1000.0, phi, 0.01) == 0.0
     assert rel.janosi_hanamoto_shear_pa(2000.0, 10.0, 1000.0, phi, 0.01) == pytest.approx(3000.0, rel=REL)
 
@@ -94,9 +92,9 @@ def test_hump_shear_eq21_peak_residual_and_a_point() -> None:
 def test_external_motion_resistance_eq11() -> None:
     # 0.4 m * 1000 Pa * sin(0.1) * 2 m = 0.4 * 1000 * 0.0998334 * 2 = 79.86673 N; a flat contact gives 0
     lengths = np.linspace(0.0, 2.0, 11)
-    assert rel.motion_resistance_profile_n(
-        0.4, lengths, np.full(11, 1000.0), np.full(11, 0.1)
-    ) == pytest.approx(79.86673, rel=1e-6)
+    assert rel.motion_resistance_profile_n(0.4, lengths, np.full(11, 1000.0), np.full(11, 0.1)) == pytest.approx(
+        79.86673, rel=1e-6
+    )
     assert rel.motion_resistance_profile_n(0.4, lengths, np.full(11, 1000.0), np.zeros(11)) == 0.0
 
 

@@ -60,13 +60,9 @@ def test_numerical_integral_equals_closed_form_everywhere(
 ) -> None:
     phi = math.radians(phi_deg)
     area = width_m * length_m
-    numerical = traction.tractive_effort_numerical_n(
-        width_m, length_m, slip, cohesion_pa, phi, k_m, pressure_pa
-    )
+    numerical = traction.tractive_effort_numerical_n(width_m, length_m, slip, cohesion_pa, phi, k_m, pressure_pa)
     closed = float(
-        traction.tractive_effort_closed_form_n(
-            area, pressure_pa * area, cohesion_pa, phi, slip, length_m, k_m
-        )
+        traction.tractive_effort_closed_form_n(area, pressure_pa * area, cohesion_pa, phi, slip, length_m, k_m)
     )
     assert numerical == pytest.approx(closed, rel=1e-6)
 
@@ -80,9 +76,7 @@ def test_numerical_integral_with_a_linear_pressure_profile() -> None:
     i0 = length - (1.0 - math.exp(-a * length)) / a
     i1 = length**2 / 2.0 - (1.0 / a**2 - math.exp(-a * length) * (length / a + 1.0 / a**2))
     expected = b * (c * i0 + math.tan(PHI) * p0 * (0.5 * i0 + i1 / length))
-    value = traction.tractive_effort_numerical_n(
-        b, length, slip, c, PHI, k, lambda x: p0 * (0.5 + x / length)
-    )
+    value = traction.tractive_effort_numerical_n(b, length, slip, c, PHI, k, lambda x: p0 * (0.5 + x / length))
     assert value == pytest.approx(expected, rel=1e-9)
 
 

@@ -30,79 +30,119 @@ from telasto.viewer import server as viewer_server
 from testkit.browser_tools import free_port
 
 HARDPOINTS = {
-    "hpl_f_arm_to_frame": (262.13, -204.75, -13.115), "hpl_f_armaxle": (553.982, -112.0, -172.575),
-    "hpl_r_arm_to_frame": (1020.123, -225.201, -31.001), "hpl_r_swing_u": (1263.117, -112.0, -175.645),
-    "hpl_r_swing_l": (1239.917, -112.0, -298.74), "hpl_r_wheel": (1431.048, -165.999, -211.31),
-}  # fmt: skip
+    "hpl_f_arm_to_frame": (262.13, -204.75, -13.115),
+    "hpl_f_armaxle": (553.982, -112.0, -172.575),
+    "hpl_r_arm_to_frame": (1020.123, -225.201, -31.001),
+    "hpl_r_swing_u": (1263.117, -112.0, -175.645),
+    "hpl_r_swing_l": (1239.917, -112.0, -298.74),
+    "hpl_r_wheel": (1431.048, -165.999, -211.31),
+}
 
 
 def _hardpoints() -> dict[str, Any]:
     return {
-        k: {"x_mm": x, "y_mm": y, "z_mm": z, "source": "thesis Attachment 2"}
-        for k, (x, y, z) in HARDPOINTS.items()
+        k: {"x_mm": x, "y_mm": y, "z_mm": z, "source": "thesis Attachment 2"} for k, (x, y, z) in HARDPOINTS.items()
     }
 
 
 def _item(kind: str, name: str, spec: dict[str, Any], revision: int = 1) -> dict[str, Any]:
     return {
-        "name": name, "kind": kind, "template": spec.get("template"), "revision": revision,
-        "content_hash": "x", "created_at": "2026-12-13T10:00:00Z", "created_by": "test", "spec": spec,
-    }  # fmt: skip
+        "name": name,
+        "kind": kind,
+        "template": spec.get("template"),
+        "revision": revision,
+        "content_hash": "x",
+        "created_at": "2026-12-13T10:00:00Z",
+        "created_by": "test",
+        "spec": spec,
+    }
 
 
 class FakeApi:
     """The app, its recorded writes, and the job events it streams."""
 
-    def __init__(
-        self, rig: Type1Rig, poses: np.ndarray, frames: int = 60, vehicle: VehicleRun | None = None
-    ) -> None:
+    def __init__(self, rig: Type1Rig, poses: np.ndarray, frames: int = 60, vehicle: VehicleRun | None = None) -> None:
         self.rig, self.poses, self.frames = rig, poses, frames
         self.vehicle = vehicle  # job VEHICLE_JOB: a full-vehicle run's rig and job events
         self.puts: list[tuple[str, str, dict[str, Any]]] = []
         self.jobs_posted: list[dict[str, Any]] = []
         self.specs = {
-            ("assemblies", "demo"): {"name": "demo", "type": "assembly", "template": "tracked_vehicle",
-                                     "subsystems": {"rear_suspension": {"name": "rs_demo"},
-                                                    "drive_sprocket": {"name": "sp_demo"}},
-                                     "test_rig": {"name": "rig1"}},
-            ("subsystems", "rs_demo"): {"name": "rs_demo", "type": "subsystem", "template": "rear_suspension",
-                                        "based_on": "rs_t", "parameters": {}, "hardpoints": {}},
-            ("subsystems", "sp_demo"): {"name": "sp_demo", "type": "subsystem", "template": "drive_sprocket",
-                                        "based_on": "sp_t", "parameters": {}, "hardpoints": {}},
+            ("assemblies", "demo"): {
+                "name": "demo",
+                "type": "assembly",
+                "template": "tracked_vehicle",
+                "subsystems": {"rear_suspension": {"name": "rs_demo"}, "drive_sprocket": {"name": "sp_demo"}},
+                "test_rig": {"name": "rig1"},
+            },
+            ("subsystems", "rs_demo"): {
+                "name": "rs_demo",
+                "type": "subsystem",
+                "template": "rear_suspension",
+                "based_on": "rs_t",
+                "parameters": {},
+                "hardpoints": {},
+            },
+            ("subsystems", "sp_demo"): {
+                "name": "sp_demo",
+                "type": "subsystem",
+                "template": "drive_sprocket",
+                "based_on": "sp_t",
+                "parameters": {},
+                "hardpoints": {},
+            },
             ("templates", "rs_t"): {
-                "name": "rs_t", "type": "template", "template": "rear_suspension",
+                "name": "rs_t",
+                "type": "template",
+                "template": "rear_suspension",
                 "hardpoints": _hardpoints(),
-                "parameters": {"r_wheel_radius_mm": {"value": 90.0, "unit": "mm", "source": "t"},
-                               "track_tension_n": {"value": 500.0, "unit": "N", "source": "t"}},
+                "parameters": {
+                    "r_wheel_radius_mm": {"value": 90.0, "unit": "mm", "source": "t"},
+                    "track_tension_n": {"value": 500.0, "unit": "N", "source": "t"},
+                },
                 "contacts": {"rail_track": {"part_i": "rails", "part_j": "track", "material": "uhmw"}},
             },
             ("templates", "sp_t"): {
-                "name": "sp_t", "type": "template", "template": "drive_sprocket",
+                "name": "sp_t",
+                "type": "template",
+                "template": "drive_sprocket",
                 "parameters": {"teeth": {"value": 8, "unit": "-", "integer": True, "min": 3, "source": "t"}},
             },
-        }  # fmt: skip
+        }
         self.app = self._build()
 
     def job(self, job_id: str) -> dict[str, Any]:
-        return {"id": job_id, "state": "succeeded", "progress": 1.0, "assembly": "demo", "revision": 1,
-                "settings": {"speed_kmh": 25.0, "end_time_s": 2.0, "window_s": [1.0, 2.0]},
-                "summary": {"mean_torque_nm": 42.5, "power_w": 3100.0, "mean_speed_kmh": 24.9}}  # fmt: skip
+        return {
+            "id": job_id,
+            "state": "succeeded",
+            "progress": 1.0,
+            "assembly": "demo",
+            "revision": 1,
+            "settings": {"speed_kmh": 25.0, "end_time_s": 2.0, "window_s": [1.0, 2.0]},
+            "summary": {"mean_torque_nm": 42.5, "power_w": 3100.0, "mean_speed_kmh": 24.9},
+        }
 
     def events(self) -> Iterator[dict[str, Any]]:
         """Running, then samples and poses (the belt creeping one pitch per 10 frames), then succeeded."""
         yield {"seq": 1, "kind": "state", "data": {"state": "running", "progress": 0.0}}
         times = np.linspace(0.0, 2.0, self.frames)
         pitch_shift = np.roll(self.poses, 1, axis=0)
-        frames = [
-            ((1 - f) * self.poses + f * pitch_shift).tolist() for f in (np.arange(self.frames) % 10) / 10
-        ]
-        yield {"seq": 2, "kind": "samples", "data": {"time_s": times.tolist(),
-               "sprocket_torque_nm": (40 + 5 * np.sin(times * 9)).tolist(),
-               "sprocket_speed_kmh": np.minimum(25, times * 30).tolist(),
-               "track_speed_kmh": np.minimum(24.9, times * 29).tolist()}}  # fmt: skip
+        frames = [((1 - f) * self.poses + f * pitch_shift).tolist() for f in (np.arange(self.frames) % 10) / 10]
+        yield {
+            "seq": 2,
+            "kind": "samples",
+            "data": {
+                "time_s": times.tolist(),
+                "sprocket_torque_nm": (40 + 5 * np.sin(times * 9)).tolist(),
+                "sprocket_speed_kmh": np.minimum(25, times * 30).tolist(),
+                "track_speed_kmh": np.minimum(24.9, times * 29).tolist(),
+            },
+        }
         yield {"seq": 3, "kind": "poses", "data": {"times_s": times.tolist(), "frames": frames}}
-        yield {"seq": 4, "kind": "state", "data": {"state": "succeeded", "progress": 1.0,
-                                                   "summary": self.job("7")["summary"]}}  # fmt: skip
+        yield {
+            "seq": 4,
+            "kind": "state",
+            "data": {"state": "succeeded", "progress": 1.0, "summary": self.job("7")["summary"]},
+        }
 
     def _build(self) -> FastAPI:
         app = FastAPI()
@@ -186,8 +226,15 @@ def vehicle_run(rig: VehicleRig, settings: SimSettings) -> VehicleRun:
 
     result = simulate_vehicle(rig, settings, collect)
     summary = {k: v for k, v in result.summary.items() if isinstance(v, int | float | str | type(None))}
-    job = {"id": VEHICLE_JOB, "state": result.status, "progress": 1.0, "assembly": rig.assembly_name,
-           "revision": 1, "settings": settings.model_dump(mode="json"), "summary": summary}  # fmt: skip
+    job = {
+        "id": VEHICLE_JOB,
+        "state": result.status,
+        "progress": 1.0,
+        "assembly": rig.assembly_name,
+        "revision": 1,
+        "settings": settings.model_dump(mode="json"),
+        "summary": summary,
+    }
     events.append({"kind": "state", "data": {"state": result.status, "progress": 1.0, "summary": summary}})
     for seq, event in enumerate(events, start=1):
         event["seq"] = seq

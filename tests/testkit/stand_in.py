@@ -50,8 +50,17 @@ def torque_runner(rig: Any, settings: Any, on_progress: Any) -> Result:
     del on_progress
     torque = 10.0 * (rig.sprocket.pitch_radius_m / 0.092) * (0.8 + 0.2 * rig.rail.contact.mu_dynamic / 0.15)
     torque += 0.05 * float(settings.speed_kmh)
-    return steady_result(rig, settings, torque, 20, torque_spread_nm=0.05, sim_time_s=float(settings.end_time_s),
-                         wall_time_s=0.0, steps=1, diverged_at_s=None)  # fmt: skip
+    return steady_result(
+        rig,
+        settings,
+        torque,
+        20,
+        torque_spread_nm=0.05,
+        sim_time_s=float(settings.end_time_s),
+        wall_time_s=0.0,
+        steps=1,
+        diverged_at_s=None,
+    )
 
 
 def linear_runner(rig: Any, settings: Any, on_progress: Any) -> Result:

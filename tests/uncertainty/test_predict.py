@@ -46,8 +46,21 @@ def test_calibrating_leaves_the_tension_to_the_fit_and_the_fit_reaches_the_targe
 
 
 def test_predict_prints_bands_and_flags_unsteady_windows(capsys: pytest.CaptureFixture[str]) -> None:
-    argv = ["predict", "--assembly", "thesis-sled-type1", "--speed-kmh", "25", "--samples", "3",
-            "--seed", "2", "--end-time", "0.6", "--window", "0.3,0.6"]  # fmt: skip
+    argv = [
+        "predict",
+        "--assembly",
+        "thesis-sled-type1",
+        "--speed-kmh",
+        "25",
+        "--samples",
+        "3",
+        "--seed",
+        "2",
+        "--end-time",
+        "0.6",
+        "--window",
+        "0.3,0.6",
+    ]
     assert main(argv) == 0
     (strict,) = json.loads(capsys.readouterr().out)["speeds"]
     assert strict["n_unsteady"] == 3 and strict["n_used"] == 0 and strict["median_torque_nm"] is None

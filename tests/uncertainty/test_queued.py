@@ -18,8 +18,15 @@ from testkit.stand_in import FAST, linear_runner
 
 BEARING = "subsystems.rear_suspension.parameters.wheel_bearing_torque_nm"
 TARGET = 12.673
-BODY = {"assembly": "thesis-sled-type1", "speeds_kmh": [10, 25], "samples": 4, "seed": 3,
-        "calibrate_to": {"speed_kmh": 25, "torque_nm": TARGET}, "end_time_s": 1.0, "window_s": [0.5, 1.0]}  # fmt: skip
+BODY = {
+    "assembly": "thesis-sled-type1",
+    "speeds_kmh": [10, 25],
+    "samples": 4,
+    "seed": 3,
+    "calibrate_to": {"speed_kmh": 25, "torque_nm": TARGET},
+    "end_time_s": 1.0,
+    "window_s": [0.5, 1.0],
+}
 
 
 @pytest.fixture

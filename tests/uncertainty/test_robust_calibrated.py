@@ -100,8 +100,12 @@ def test_variants_reuse_the_baseline_samples_fitted_tension(api: tuple[TestClien
     assert created.status_code == 201, created.text
     study_id = created.json()["id"]
     first = client.get(f"/api/studies/{study_id}/robust").json()
-    assert first["stages"] == {"baseline": "calibrating", "ptfe": "waiting", "low-tension": "waiting",
-                               "big-sprocket": "waiting"}  # fmt: skip
+    assert first["stages"] == {
+        "baseline": "calibrating",
+        "ptfe": "waiting",
+        "low-tension": "waiting",
+        "big-sprocket": "waiting",
+    }
     assert _run_queued(engine) == 4 * 2 + 4 * 2  # the nominal runs and two calibration runs per sample
     with session_factory(engine)() as session:
         base_id = session.execute(
@@ -147,8 +151,12 @@ def test_a_bad_calibration_point_is_refused_naming_the_field(
 
 def test_warm_started_sample_runs_continue_from_their_own_variants_nominal_rig(api: tuple[TestClient, Engine]) -> None:
     client, engine = api
-    body = {**STUDY, "name": "robust-warm", "variants": [STUDY["variants"][2]],  # type: ignore[index]
-            "uncertainty": {"samples": 2, "seed": 1, "warm_start": {"settle_s": 0.5, "average_s": 0.25}}}  # fmt: skip
+    body = {
+        **STUDY,
+        "name": "robust-warm",
+        "variants": [STUDY["variants"][2]],  # type: ignore[index]
+        "uncertainty": {"samples": 2, "seed": 1, "warm_start": {"settle_s": 0.5, "average_s": 0.25}},
+    }
     created = client.post("/api/studies", json=body)
     assert created.status_code == 201, created.text
     study_id = created.json()["id"]
@@ -163,8 +171,11 @@ def test_warm_started_sample_runs_continue_from_their_own_variants_nominal_rig(a
                 assert job.settings["window_s"] == pytest.approx([1.5, 1.75])
                 assert job.settings["warm_start"]["from_end_time_s"] == 1.0  # the study's own run length
             teeth[ensemble.variant] = {job.settings["warm_start"]["from_rig"]["sprocket"]["teeth"] for job in jobs}
-        nominal = session.execute(select(Job).where(Job.id.not_in(
-            [run["job_id"] for e in ensembles for run in e.runs]))).scalars().all()  # fmt: skip
+        nominal = (
+            session.execute(select(Job).where(Job.id.not_in([run["job_id"] for e in ensembles for run in e.runs])))
+            .scalars()
+            .all()
+        )
         assert nominal and all("warm_start" not in job.settings for job in nominal)  # from rest, as before
     assert teeth == {"baseline": {8}, "big-sprocket": {9}}  # each variant starts from its own steady state
     _run_queued(engine)

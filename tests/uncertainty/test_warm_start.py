@@ -76,8 +76,9 @@ def test_settings_warm_start_keeps_the_source_state_and_falls_back_from_rest(
     assert again.summary["mean_torque_nm"] == pytest.approx(first.summary["mean_torque_nm"], rel=1e-9)
     # a source of another structure (one wheel fewer): refused, and the run goes from rest over the same window
     fewer = rig.model_copy(update={"wheels": tuple(w for w in rig.wheels if w.name != "m_supportwheel")})
-    other = settings.model_copy(update={"warm_start": WarmStartSpec(from_rig=fewer.model_dump(mode="json"),
-                                                                    from_end_time_s=1.0)})  # fmt: skip
+    other = settings.model_copy(
+        update={"warm_start": WarmStartSpec(from_rig=fewer.model_dump(mode="json"), from_end_time_s=1.0)}
+    )
     fallback = simulate(rig, other)
     assert "another topology" in fallback.summary["warm_start_refused"]
     cold = simulate(rig, settings.model_copy(update={"warm_start": None}))

@@ -65,9 +65,12 @@ def test_the_compiled_road_law_equals_the_numpy_one(profile: tuple[tuple[float, 
     """Connector force of the compiled law = RoadLaw with numpy, over sticking, sliding, lifting states."""
     law = RoadLaw(ASPHALT, 0.0, profile, offset_m=0.004)
     states = [  # (x, z, vx, vz): pressing slowly, sliding fast, sliding in the STEP zone, pulling off, off the road
-        (-0.3, 0.0035, 0.05, -0.01), (0.1, 0.0, 3.0, 0.0), (0.25, 0.01, -0.3, 0.02), (0.4, 0.0139, 0.5, 0.5),
+        (-0.3, 0.0035, 0.05, -0.01),
+        (0.1, 0.0, 3.0, 0.0),
+        (0.25, 0.01, -0.3, 0.02),
+        (0.4, 0.0139, 0.5, 0.5),
         (1.0, 0.05, 1.0, 0.0),
-    ]  # fmt: skip
+    ]
     for x, z, vx, vz in states:
         _, mbs, origin = _system()
         _, marker = _block(mbs, (x, z), (vx, vz), 1.0)

@@ -13,9 +13,7 @@ def test_a_type2_job_runs_to_a_storable_result() -> None:
     from telasto_jobs.storage import encode_poses, encode_series
 
     rig = build_rig(seed_vehicle_rig().model_dump(mode="json"))
-    settings = build_sim_settings(
-        SimSettings(speed_kmh=10.0, end_time_s=0.3, window_s=(0.2, 0.3)).model_dump()
-    )
+    settings = build_sim_settings(SimSettings(speed_kmh=10.0, end_time_s=0.3, window_s=(0.2, 0.3)).model_dump())
     events: list[Any] = []
     result = simulate_runner(rig, settings, events.append)
     assert result.status == "succeeded" and events

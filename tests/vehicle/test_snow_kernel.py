@@ -33,9 +33,18 @@ def _run(par, poses, vels, rut=None, j=None, contact=None, dt=1e-3):  # type: ig
     loads, state = np.zeros((n, 3)), np.zeros((n, sk.N_STATE))
     q = np.array(vels, dtype=float).ravel() * 0.0  # reference = pose, displacement 0
     sk.segment_snow(
-        q, np.array(vels, dtype=float).ravel(), 0, np.array(poses, dtype=float), par, rut, j, contact, dt,
-        loads, state,
-    )  # fmt: skip
+        q,
+        np.array(vels, dtype=float).ravel(),
+        0,
+        np.array(poses, dtype=float),
+        par,
+        rut,
+        j,
+        contact,
+        dt,
+        loads,
+        state,
+    )
     return loads, j, contact, rut
 
 
@@ -72,9 +81,7 @@ def test_above_a_deeper_rut_the_snow_unloads_along_the_rebound_line(par: np.ndar
 @pytest.mark.parametrize("slip_speed", [0.05, -0.4])
 def test_shear_on_the_accumulated_displacement_opposes_the_slip(par: np.ndarray, slip_speed: float) -> None:
     z, dt, j0 = 0.06, 1e-3, 0.002
-    loads, j, *_ = _run(
-        par, [_node_at_depth(par, 0.0, z)], [[slip_speed, 0.0, 0.0]], j=[j0], contact=[True], dt=dt
-    )
+    loads, j, *_ = _run(par, [_node_at_depth(par, 0.0, z)], [[slip_speed, 0.0, 0.0]], j=[j0], contact=[True], dt=dt)
     assert j[0] == pytest.approx(j0 + slip_speed * dt, rel=1e-12)
     p = _bekker(par, z)
     tau = relations.janosi_hanamoto_shear_pa(p, abs(j[0]), par[sk.P_C], par[sk.P_PHI], par[sk.P_K])
@@ -98,7 +105,10 @@ def test_inclined_segment_force_is_normal_pressure_and_tangential_shear(par: np.
 
 def test_segment_facing_up_or_above_the_surface_gets_nothing(par: np.ndarray) -> None:
     loads, j, contact, rut = _run(
-        par, [_node_at_depth(par, 0.0, 0.05, math.pi), _node_at_depth(par, 0.5, -0.01)], [[1.0, 0.0, 0.0]] * 2,
-        j=[0.01, 0.01], contact=[True, True],
-    )  # fmt: skip
+        par,
+        [_node_at_depth(par, 0.0, 0.05, math.pi), _node_at_depth(par, 0.5, -0.01)],
+        [[1.0, 0.0, 0.0]] * 2,
+        j=[0.01, 0.01],
+        contact=[True, True],
+    )
     assert not np.any(loads) and not np.any(contact) and not np.any(j) and not np.any(rut)

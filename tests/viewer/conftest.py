@@ -16,4 +16,3 @@ def rig() -> Type1Rig:
 @pytest.fixture
 def poses() -> np.ndarray:
     return stadium_poses()
-

@@ -45,12 +45,24 @@ class RecordingSource:
     def job(self, job_id: str) -> dict[str, Any]:
         """The submitted run, finished at once (the panel follows it to its end)."""
         summary = {"mean_torque_nm": 9.5, "power_w": 110.0}
-        return {"id": job_id, "revision": 2, "state": "succeeded", "assembly": "demo",
-                "settings": {"speed_kmh": 30.0, "end_time_s": 10.0}, "summary": summary}
+        return {
+            "id": job_id,
+            "revision": 2,
+            "state": "succeeded",
+            "assembly": "demo",
+            "settings": {"speed_kmh": 30.0, "end_time_s": 10.0},
+            "summary": summary,
+        }
 
     def recent_jobs(self, limit: int = 30) -> list[dict[str, Any]]:
-        previous = {"id": 3, "revision": 1, "state": "succeeded", "assembly": "demo", "settings": {"speed_kmh": 30.0},
-                    "summary": {"mean_torque_nm": 10.0, "power_w": 120.0}}
+        previous = {
+            "id": 3,
+            "revision": 1,
+            "state": "succeeded",
+            "assembly": "demo",
+            "settings": {"speed_kmh": 30.0},
+            "summary": {"mean_torque_nm": 10.0, "power_w": 120.0},
+        }
         return [previous, self.job("8")]
 
 

@@ -7,12 +7,28 @@ from typing import Any
 from telasto.viewer.run_follow import comparison_line, follow, previous_run, progress_line
 
 
-def _job(job_id: int, revision: int, state: str = "succeeded", torque: float = 10.0, power: float = 120.0,
-         speed: float = 25.0, assembly: str = "demo", progress: float = 1.0) -> dict[str, Any]:
+def _job(
+    job_id: int,
+    revision: int,
+    state: str = "succeeded",
+    torque: float = 10.0,
+    power: float = 120.0,
+    speed: float = 25.0,
+    assembly: str = "demo",
+    progress: float = 1.0,
+) -> dict[str, Any]:
     summary = {"mean_torque_nm": torque, "power_w": power} if state == "succeeded" else None
     settings = {"speed_kmh": speed, "end_time_s": 5.0}
-    return {"id": job_id, "revision": revision, "state": state, "assembly": assembly, "progress": progress,
-            "sim_time_s": 5.0 * progress, "settings": settings, "summary": summary}  # fmt: skip
+    return {
+        "id": job_id,
+        "revision": revision,
+        "state": state,
+        "assembly": assembly,
+        "progress": progress,
+        "sim_time_s": 5.0 * progress,
+        "settings": settings,
+        "summary": summary,
+    }
 
 
 class SteppingSource:
@@ -37,13 +53,18 @@ def test_the_previous_run_is_the_latest_earlier_revision_at_the_same_speed() -> 
 
 def test_follow_shows_progress_then_the_comparison() -> None:
     shown: list[str] = []
-    states = [_job(9, 2, state="queued", progress=0.0), _job(9, 2, state="running", progress=0.4),
-              _job(9, 2, torque=9.0, power=108.0)]  # fmt: skip
+    states = [
+        _job(9, 2, state="queued", progress=0.0),
+        _job(9, 2, state="running", progress=0.4),
+        _job(9, 2, torque=9.0, power=108.0),
+    ]
     follow(SteppingSource(states, [_job(4, 1, torque=10.0, power=120.0)]), "9", shown.append, poll_s=0.0)
     assert shown[0] == "Run **9** (r2) · queued 0 % (0.0 of 5.0 s simulated)"
     assert shown[1] == "Run **9** (r2) · running 40 % (2.0 of 5.0 s simulated)"
-    assert shown[-1] == ("Run **9** (r2, 25.0 km/h): **9.00 N·m**, **108 W** · r1 (run 4): 10.00 N·m, 120 W "
-                         "(-10.0 % torque) · [open its page](/runs/9)")  # fmt: skip
+    assert shown[-1] == (
+        "Run **9** (r2, 25.0 km/h): **9.00 N·m**, **108 W** · r1 (run 4): 10.00 N·m, 120 W "
+        "(-10.0 % torque) · [open its page](/runs/9)"
+    )
 
 
 def test_a_failed_or_first_run_says_so() -> None:

@@ -133,9 +133,19 @@ def test_the_road_scene_has_the_assembly_nodes_and_follows_the_chassis(run: Run,
     scene = VehicleScene(server.scene)
     scene.show(run.rig, wrap_track(run.rig.track_system), travel_m=5.0)
     names = set(scene.node_names)
-    expected = {"/chassis", "/rear_suspension/f_arm", "/rear_suspension/rails/slide_rails", "/drive_sprocket",
-                "/rear_suspension/r_wheel", "/rear_suspension/springs", "/front_suspension/uprights",
-                "/front_suspension/wheels", "/track/segments", "/ground/road", "/ground/markings"}  # fmt: skip
+    expected = {
+        "/chassis",
+        "/rear_suspension/f_arm",
+        "/rear_suspension/rails/slide_rails",
+        "/drive_sprocket",
+        "/rear_suspension/r_wheel",
+        "/rear_suspension/springs",
+        "/front_suspension/uprights",
+        "/front_suspension/wheels",
+        "/track/segments",
+        "/ground/road",
+        "/ground/markings",
+    }
     assert expected <= names and "/ground/rut" not in names
     r = run.result
     bodies = _body(r, -1)

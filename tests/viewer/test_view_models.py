@@ -17,9 +17,18 @@ from viewer_rigs import make_rig
 def _record_with_samples(n: int = 100, end: float = 10.0) -> RunRecord:
     record = RunRecord(job_id="1", window_s=(6.0, 9.0))
     t = np.linspace(0.0, end, n)
-    record.apply_event({"seq": 1, "kind": "samples", "data": {
-        "time_s": t.tolist(), "sprocket_torque_nm": (10 + t).tolist(), "sprocket_speed_kmh": [36.0] * n,
-        "track_speed_kmh": [35.0] * n}})  # fmt: skip
+    record.apply_event(
+        {
+            "seq": 1,
+            "kind": "samples",
+            "data": {
+                "time_s": t.tolist(),
+                "sprocket_torque_nm": (10 + t).tolist(),
+                "sprocket_speed_kmh": [36.0] * n,
+                "track_speed_kmh": [35.0] * n,
+            },
+        }
+    )
     return record
 
 
@@ -35,17 +44,11 @@ def test_run_record_ignores_duplicate_events_and_pads_missing_series() -> None:
 def test_run_record_frames_and_state() -> None:
     record = RunRecord(job_id="1")
     frame = [[0.0, 0.0, 0.0]] * 4
-    record.apply_event(
-        {"seq": 1, "kind": "poses", "data": {"times_s": [0.0, 0.5, 1.0], "frames": [frame] * 3}}
-    )
+    record.apply_event({"seq": 1, "kind": "poses", "data": {"times_s": [0.0, 0.5, 1.0], "frames": [frame] * 3}})
     record.apply_event({"seq": 2, "kind": "poses", "data": {"times_s": [1.0, 1.5], "frames": [frame] * 2}})
     assert record.pose_times_s == [0.0, 0.5, 1.0, 1.5]  # the repeated 1.0 s frame is not added twice
-    assert (
-        record.frame_index_at(0.74) == 1 and record.frame_index_at(99) == 3 and record.frame_index_at(-1) == 0
-    )
-    record.apply_event(
-        {"seq": 3, "kind": "state", "data": {"state": "succeeded", "summary": {"power_w": 5.0}}}
-    )
+    assert record.frame_index_at(0.74) == 1 and record.frame_index_at(99) == 3 and record.frame_index_at(-1) == 0
+    record.apply_event({"seq": 3, "kind": "state", "data": {"state": "succeeded", "summary": {"power_w": 5.0}}})
     assert record.finished and record.summary == {"power_w": 5.0}
 
 
@@ -159,16 +162,12 @@ def test_preview_rig_applies_key_values() -> None:
     rig = make_rig()
     radius = preview_rig(rig, "rear_suspension", Editable("parameter", "r_wheel_radius_mm", 90.0), 120.0)
     assert [w.radius_m for w in radius.wheels if w.role == "rear_idler"] == [0.12]
-    assert [w.radius_m for w in radius.wheels if w.role != "rear_idler"] == [
-        w.radius_m for w in rig.wheels[:-1]
-    ]
+    assert [w.radius_m for w in radius.wheels if w.role != "rear_idler"] == [w.radius_m for w in rig.wheels[:-1]]
     teeth = preview_rig(rig, "drive_sprocket", Editable("parameter", "teeth", 8, integer=True), 10)
     assert teeth.sprocket.teeth == 10
     tension = preview_rig(rig, "rear_suspension", Editable("parameter", "track_tension_n", 500.0), 800.0)
     assert tension.tensioner.target_tension_n == 800.0
-    moved = preview_rig(
-        rig, "rear_suspension", Editable("hardpoint", "hpl_r_wheel", (0, 0, 0)), (1500.0, -166, -200)
-    )
+    moved = preview_rig(rig, "rear_suspension", Editable("hardpoint", "hpl_r_wheel", (0, 0, 0)), (1500.0, -166, -200))
     assert [w.center for w in moved.wheels if w.role == "rear_idler"] == [(1.5, -0.2)]
     rail = preview_rig(rig, "rear_suspension", Editable("material", "rail_track", "uhmw"), "steel")
     assert rail.rail.material == "steel"

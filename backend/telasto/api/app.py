@@ -34,7 +34,13 @@ from telasto.config import Settings, get_settings
 # redirect to /login by themselves and serve their static assets to anyone (the log-in page needs them).
 PUBLIC_ROUTERS = (health.router, auth.public_router, pages.router)
 API_ROUTERS = (
-    auth.router, projects.router, *library.ROUTERS, terra.router, jobs.router, study_examples.router, studies.router,
+    auth.router,
+    projects.router,
+    *library.ROUTERS,
+    terra.router,
+    jobs.router,
+    study_examples.router,
+    studies.router,
     ensembles.router,
 )
 

@@ -29,9 +29,13 @@ from telasto.errors import DomainError, Problem, problem, status_type
 
 SECURITY_SCHEMES = {
     "bearerToken": {"type": "http", "scheme": "bearer", "description": "an API token (telasto tokens create)"},
-    "sessionCookie": {"type": "apiKey", "in": "cookie", "name": "telasto_session",
-                      "description": "the browser's log-in (POST /api/auth/login)"},
-}  # fmt: skip
+    "sessionCookie": {
+        "type": "apiKey",
+        "in": "cookie",
+        "name": "telasto_session",
+        "description": "the browser's log-in (POST /api/auth/login)",
+    },
+}
 
 
 def install_error_answers(app: FastAPI, *, team_mode: bool = False, login_routers: Iterable[APIRouter] = ()) -> None:
@@ -65,8 +69,10 @@ def _refusal(exc: Exception) -> tuple[int, list[Problem], dict[str, str] | None]
 def problems_of(status: int, detail: Any) -> list[Problem]:
     """An ``HTTPException``'s detail (a string, a problem list, a dict with ``msg``) as problems."""
     if isinstance(detail, list) and all(isinstance(item, dict) and "msg" in item for item in detail):
-        return [problem(item.get("loc", item.get("path", [])), str(item["msg"]), item.get("type", status_type(status)))
-                for item in detail]  # fmt: skip
+        return [
+            problem(item.get("loc", item.get("path", [])), str(item["msg"]), item.get("type", status_type(status)))
+            for item in detail
+        ]
     text = detail.get("msg", detail) if isinstance(detail, dict) else detail
     return [problem([], str(text), status_type(status))]
 

@@ -33,8 +33,13 @@ async def refuse_unknown_query(request: Request) -> None:
     unknown = sorted(set(request.query_params) - known)
     if unknown:
         names = ", ".join(sorted(known)) or "none"
-        raise DomainError(422, [problem(["query", name[:80]], f"unknown query parameter (this route takes: {names})",
-                                        "extra_forbidden") for name in unknown[:10]])  # fmt: skip
+        raise DomainError(
+            422,
+            [
+                problem(["query", name[:80]], f"unknown query parameter (this route takes: {names})", "extra_forbidden")
+                for name in unknown[:10]
+            ],
+        )
 
 
 def query_names(dependant: Dependant) -> Iterator[str]:

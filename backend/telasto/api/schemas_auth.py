@@ -17,11 +17,15 @@ class LoginRequest(BaseModel):
 
     model_config = ConfigDict(
         extra="forbid",
-        json_schema_extra={"anyOf": [  # the one-way rule below, as JSON Schema states it
-            {"required": ["username", "password"],
-             "properties": {"username": {"type": "string"}, "password": {"type": "string"}}},
-            {"required": ["token"], "properties": {"token": {"type": "string"}}},
-        ]},  # fmt: skip
+        json_schema_extra={
+            "anyOf": [  # the one-way rule below, as JSON Schema states it
+                {
+                    "required": ["username", "password"],
+                    "properties": {"username": {"type": "string"}, "password": {"type": "string"}},
+                },
+                {"required": ["token"], "properties": {"token": {"type": "string"}}},
+            ]
+        },
     )
 
     username: str | None = Field(default=None, min_length=1, max_length=64)

@@ -105,8 +105,7 @@ class SecurityHeaders:
         async def with_headers(message: Message) -> None:
             if message["type"] == "http.response.start":
                 present = {key.lower() for key, _ in message.get("headers", ())}
-                extra = [(b"content-security-policy", policy.encode()), (b"x-frame-options", frame),
-                         *COMMON_HEADERS]  # fmt: skip
+                extra = [(b"content-security-policy", policy.encode()), (b"x-frame-options", frame), *COMMON_HEADERS]
                 message["headers"] = [*message.get("headers", ()), *(h for h in extra if h[0] not in present)]
             await send(message)
 

@@ -17,9 +17,16 @@ from telasto.db.models_auth import ProjectMember, User
 from telasto.db.models_security import AuthEvent
 
 EVENTS = (
-    "login_ok", "login_failed", "login_throttled", "token_created", "token_revoked", "user_added",
-    "password_set", "role_changed", "member_removed",
-)  # fmt: skip
+    "login_ok",
+    "login_failed",
+    "login_throttled",
+    "token_created",
+    "token_revoked",
+    "user_added",
+    "password_set",
+    "role_changed",
+    "member_removed",
+)
 MAX_EVENTS = 1000
 
 
@@ -37,9 +44,14 @@ def record(
     if event not in EVENTS:
         raise ValueError(f"unknown auth event {event!r}")
     row = AuthEvent(
-        at=datetime.now(UTC), event=event, user_name=(user_name or None) and user_name[:200],
-        actor=actor and actor[:200], client=client and client[:64], project_id=project_id, detail=detail[:300],
-    )  # fmt: skip
+        at=datetime.now(UTC),
+        event=event,
+        user_name=(user_name or None) and user_name[:200],
+        actor=actor and actor[:200],
+        client=client and client[:64],
+        project_id=project_id,
+        detail=detail[:300],
+    )
     session.add(row)
     return row
 
@@ -47,9 +59,10 @@ def record(
 def events_of_project(session: Session, project_id: int, limit: int = 200) -> list[AuthEvent]:
     """Newest first: the project's own events and those of the accounts that are its members."""
     member_names = (
-        select(User.name).join(ProjectMember, ProjectMember.user_id == User.id)
+        select(User.name)
+        .join(ProjectMember, ProjectMember.user_id == User.id)
         .where(ProjectMember.project_id == project_id)
-    )  # fmt: skip
+    )
     query = (
         select(AuthEvent)
         .where(or_(AuthEvent.project_id == project_id, AuthEvent.user_name.in_(member_names)))

@@ -49,8 +49,13 @@ def log_in(session: Session, credentials: Credentials, client: str) -> tuple[Pri
     principal, secret = outcome
     if account:
         throttle.clear_pair(session, account, client)
-    audit.record(session, "login_ok", principal.name, client=client,
-                 detail="with a token" if credentials.token is not None else "with a password")  # fmt: skip
+    audit.record(
+        session,
+        "login_ok",
+        principal.name,
+        client=client,
+        detail="with a token" if credentials.token is not None else "with a password",
+    )
     session.commit()
     return principal, secret
 

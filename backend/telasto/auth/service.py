@@ -32,8 +32,9 @@ class AuthError(DomainError):
     status_code = 400
 
     def __init__(self, field: str, message: str) -> None:
-        super().__init__(problems=[problem(field, message, status_type(self.status_code))],
-                         message=f"{field}: {message}")  # fmt: skip
+        super().__init__(
+            problems=[problem(field, message, status_type(self.status_code))], message=f"{field}: {message}"
+        )
         self.field = field
         self.message = message
 
@@ -107,8 +108,7 @@ def create_token(
         raise AuthInputError("scope", f"'{scope[:20]}' is not one of {', '.join(TOKEN_SCOPES)}")
     user = get_user(session, user_name)
     secret = new_token()
-    token = ApiToken(user_id=user.id, token_hash=token_hash(secret), label=label[:120], created_at=_now(),
-                     scope=scope)  # fmt: skip
+    token = ApiToken(user_id=user.id, token_hash=token_hash(secret), label=label[:120], created_at=_now(), scope=scope)
     session.add(token)
     session.flush()
     audit.record(session, "token_created", user_name, client=client, detail=f"token {token.id} ({scope}): {label}")
@@ -134,8 +134,13 @@ def revoke_token(
     if token.revoked_at is None:
         token.revoked_at = _now()
         owner = session.get(User, token.user_id)
-        audit.record(session, "token_revoked", owner.name if owner else None, client=client,
-                     detail=f"token {token.id}{': ' + why if why else ''}")  # fmt: skip
+        audit.record(
+            session,
+            "token_revoked",
+            owner.name if owner else None,
+            client=client,
+            detail=f"token {token.id}{': ' + why if why else ''}",
+        )
     session.commit()
     return token
 
@@ -164,8 +169,13 @@ def principal_of(session: Session, user: User, token_id: int | None = None, read
     roles = session.execute(
         select(ProjectMember.project_id, ProjectMember.role).where(ProjectMember.user_id == user.id)
     ).all()
-    return Principal(name=user.name, user_id=user.id, roles={pid: role for pid, role in roles}, token_id=token_id,
-                     read_only=read_only)  # fmt: skip
+    return Principal(
+        name=user.name,
+        user_id=user.id,
+        roles={pid: role for pid, role in roles},
+        token_id=token_id,
+        read_only=read_only,
+    )
 
 
 def check_password(session: Session, name: str, password: str) -> User | None:
@@ -247,8 +257,14 @@ def set_member(session: Session, principal: Principal, project_name: str, user_n
         session.add(ProjectMember(project_id=project.id, user_id=user.id, role=role))
     else:
         row.role = role
-    audit.record(session, "role_changed", user_name, actor=principal.name, project_id=project.id,
-                 detail=f"{project.name}: {was} -> {role}")  # fmt: skip
+    audit.record(
+        session,
+        "role_changed",
+        user_name,
+        actor=principal.name,
+        project_id=project.id,
+        detail=f"{project.name}: {was} -> {role}",
+    )
     _commit(session, "user", f"membership of '{user_name}'")
 
 
@@ -263,8 +279,14 @@ def remove_member(session: Session, principal: Principal, project_name: str, use
     if row.role == "owner":
         _keep_an_owner(session, project, user.id)
     session.delete(row)
-    audit.record(session, "member_removed", user_name, actor=principal.name, project_id=project.id,
-                 detail=f"{project.name}: {row.role} -> none")  # fmt: skip
+    audit.record(
+        session,
+        "member_removed",
+        user_name,
+        actor=principal.name,
+        project_id=project.id,
+        detail=f"{project.name}: {row.role} -> none",
+    )
     session.commit()
 
 

@@ -26,8 +26,16 @@ from telasto.cli import (
 from telasto.cli.errors import CliError
 
 COMMAND_MODULES = (
-    library_cmds, terra_cmds, sim_cmds, predict_cmds, jobs_cmds, study_cmds, auth_cmds, login_cmds, backup_cmds,
-)  # fmt: skip
+    library_cmds,
+    terra_cmds,
+    sim_cmds,
+    predict_cmds,
+    jobs_cmds,
+    study_cmds,
+    auth_cmds,
+    login_cmds,
+    backup_cmds,
+)
 __all__ = ["CliError", "build_parser", "main"]
 INTERRUPTED = 130  # 128 + SIGINT, as shells report a Ctrl-C
 

@@ -111,9 +111,12 @@ def cmd_tokens_list(args: argparse.Namespace) -> int:
 
 def _token_json(token: Any, user: str) -> dict[str, Any]:
     return {
-        "id": token.id, "user": user, "label": token.label, "created_at": token.created_at.isoformat(),
+        "id": token.id,
+        "user": user,
+        "label": token.label,
+        "created_at": token.created_at.isoformat(),
         "revoked_at": token.revoked_at.isoformat() if token.revoked_at else None,
-    }  # fmt: skip
+    }
 
 
 def cmd_tokens_revoke(args: argparse.Namespace) -> int:
@@ -165,10 +168,13 @@ def cmd_projects_list(args: argparse.Namespace) -> int:
 
     with _session() as session:
         projects: list[dict[str, Any]] = [
-            {"name": view.project.name, "builtin": bool(view.project.builtin),
-             "members": dict(service.members(session, view.project))}
+            {
+                "name": view.project.name,
+                "builtin": bool(view.project.builtin),
+                "members": dict(service.members(session, view.project)),
+            }
             for view in service.list_projects(session, _admin())
-        ]  # fmt: skip
+        ]
     if args.json:
         print_json(projects)
         return 0
@@ -200,8 +206,12 @@ def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
     create = tokens.add_parser("create", help="a new token for user NAME (printed once)")
     create.add_argument("name", help="the user the token acts as")
     create.add_argument("--label", default="cli", help="what the token is for (shown in `tokens list`)")
-    create.add_argument("--scope", choices=("full", "read"), default="full",
-                        help="read: a read-only token (dashboards); the API refuses its writes with 403")  # fmt: skip
+    create.add_argument(
+        "--scope",
+        choices=("full", "read"),
+        default="full",
+        help="read: a read-only token (dashboards); the API refuses its writes with 403",
+    )
     create.set_defaults(func=cmd_tokens_create)
     listing = tokens.add_parser("list", help="tokens (of one user)")
     listing.add_argument("name", nargs="?", help="only this user's tokens")

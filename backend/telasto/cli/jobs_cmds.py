@@ -97,7 +97,9 @@ def cmd_worker(args: argparse.Namespace) -> int:
     logging.basicConfig(level=logging.INFO, format="%(asctime)s %(name)s %(levelname)s %(message)s")
     lower_priority(settings.worker_nice)
     options = WorkerOptions(
-        concurrency=concurrency, lease_s=args.lease_seconds, reaper_interval_s=args.reaper_interval,
+        concurrency=concurrency,
+        lease_s=args.lease_seconds,
+        reaper_interval_s=args.reaper_interval,
         orphan_grace_s=args.orphan_grace,
     )
     with worker_health.Heartbeat(settings, args.heartbeat_file):
@@ -135,10 +137,15 @@ def _job_requests(args: argparse.Namespace) -> list[dict[str, Any]]:
     from telasto_jobs.schemas import JobCreate
 
     fields: dict[str, Any] = dict(
-        assembly=args.assembly, revision=args.revision, end_time_s=args.end_time, priority=args.priority,
-        window_s=parse_window(args.window), solver=_parse_solver(args.solver), reuse=not args.no_reuse,
+        assembly=args.assembly,
+        revision=args.revision,
+        end_time_s=args.end_time,
+        priority=args.priority,
+        window_s=parse_window(args.window),
+        solver=_parse_solver(args.solver),
+        reuse=not args.no_reuse,
         speed_schedule=_parse_schedule(args.schedule) if args.schedule else None,
-    )  # fmt: skip
+    )
     speeds: list[float | None] = list(parse_speeds(args.speed_kmh)) if args.speed_kmh else [None]
     try:
         return [JobCreate(**fields, speed_kmh=speed).model_dump(mode="json") for speed in speeds]
@@ -187,8 +194,10 @@ def _follow(backend: Backend, job_id: int, inline: bool, quiet: bool) -> dict[st
                 break
             if job["state"] == "queued" and not hinted and time.monotonic() - started > HINT_AFTER_S:
                 hinted = True
-                sys.stderr.write(f"still queued: is a worker running for {backend.where}? "
-                                 "(`telasto worker`, `telasto serve`, or --inline)\n")  # fmt: skip
+                sys.stderr.write(
+                    f"still queued: is a worker running for {backend.where}? "
+                    "(`telasto worker`, `telasto serve`, or --inline)\n"
+                )
             time.sleep(POLL_S)
     if not quiet:
         print(_outcome(job))

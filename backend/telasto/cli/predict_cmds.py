@@ -122,11 +122,16 @@ def cmd_predict(args: argparse.Namespace) -> int:
 
     outcomes = run_tasks(tasks, workers=args.workers, on_done=progress)
     header = {
-        "assembly": args.assembly, "revision": resolved.revision, "samples": args.samples, "seed": args.seed,
-        "calibrate_to": None if calibration is None else {"speed_kmh": calibration.speed_kmh,
-                                                          "torque_nm": calibration.torque_nm},
-        "end_time_s": plan.end_time_s, "window_s": list(plan.window_s),
-    }  # fmt: skip
+        "assembly": args.assembly,
+        "revision": resolved.revision,
+        "samples": args.samples,
+        "seed": args.seed,
+        "calibrate_to": None
+        if calibration is None
+        else {"speed_kmh": calibration.speed_kmh, "torque_nm": calibration.torque_nm},
+        "end_time_s": plan.end_time_s,
+        "window_s": list(plan.window_s),
+    }
     report = ensemble_report(header, dims, matrix, outcomes, speeds, include_unsteady=args.include_unsteady)
     print(json.dumps(report, indent=2, default=float))
     return 0

@@ -28,9 +28,14 @@ class ProgressView:
 
             console = Console(file=self.stream, force_terminal=True)
             self._progress = Progress(
-                TextColumn("{task.description}"), BarColumn(), TaskProgressColumn(), TimeElapsedColumn(),
-                TextColumn("{task.fields[status]}"), console=console, transient=False,
-            )  # fmt: skip
+                TextColumn("{task.description}"),
+                BarColumn(),
+                TaskProgressColumn(),
+                TimeElapsedColumn(),
+                TextColumn("{task.fields[status]}"),
+                console=console,
+                transient=False,
+            )
             self._progress.start()
             self._task = self._progress.add_task(self.label, total=1.0, status="")
         return self

@@ -38,14 +38,41 @@ SUMMARY_KEYS = (
 )
 VEHICLE_ASSEMBLIES = ("thesis-sled", "thesis-sled-snow")  # seeded type-2/-3 assemblies (no database needed)
 VEHICLE_KEYS = (  # docs/vehicle.md
-    "kind", "track_speed_kmh", "slip", "flat_slip", "motion_resistance_n", "drawbar_pull_n", "towing_force_n",
-    "ground_thrust_n", "ground_resistance_n", "ground_normal_n", "weight_n", "pitch_deg", "front_travel_mm",
-    "f_spring_compression_mm", "r_spring_compression_mm", "max_sinkage_mm", "front_normal_n", "front_resistance_n",
-    "contact_length_mm", "belly_drag_n", "belly_normal_n", "belly_contact_mm", "max_rear_bump_stop_n",
-    "max_front_stop_n", "aero_drag_n", "ski_friction_n", "window_s", "window_steady", "steady_reason",
-    "torque_drift_nm", "torque_subwindow_spread_nm", "speed_drift_kmh", "steady_torque_limit_nm",
+    "kind",
+    "track_speed_kmh",
+    "slip",
+    "flat_slip",
+    "motion_resistance_n",
+    "drawbar_pull_n",
+    "towing_force_n",
+    "ground_thrust_n",
+    "ground_resistance_n",
+    "ground_normal_n",
+    "weight_n",
+    "pitch_deg",
+    "front_travel_mm",
+    "f_spring_compression_mm",
+    "r_spring_compression_mm",
+    "max_sinkage_mm",
+    "front_normal_n",
+    "front_resistance_n",
+    "contact_length_mm",
+    "belly_drag_n",
+    "belly_normal_n",
+    "belly_contact_mm",
+    "max_rear_bump_stop_n",
+    "max_front_stop_n",
+    "aero_drag_n",
+    "ski_friction_n",
+    "window_s",
+    "window_steady",
+    "steady_reason",
+    "torque_drift_nm",
+    "torque_subwindow_spread_nm",
+    "speed_drift_kmh",
+    "steady_torque_limit_nm",
     "steady_speed_limit_kmh",
-)  # fmt: skip
+)
 
 
 def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
@@ -54,14 +81,14 @@ def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
     p.add_argument("--revision", type=int, default=None, help="assembly revision (default: latest)")
     p.add_argument("--speed-kmh", required=True, help=SPEED_HELP)
     p.add_argument(
-        "--end-time", type=float, default=None,
+        "--end-time",
+        type=float,
+        default=None,
         help="simulated time in s (default 9; full vehicle: launch + settling + window, docs/vehicle.md)",
-    )  # fmt: skip
+    )
     p.add_argument("--window", default=None, help=WINDOW_HELP + " (default 6,9 or the last third)")
     p.add_argument("--step", type=float, default=None, help="integration step in s (default: from the rig)")
-    p.add_argument(
-        "--integrator", choices=("VelocityVerlet", "RK44"), default="VelocityVerlet", help="time integrator"
-    )
+    p.add_argument("--integrator", choices=("VelocityVerlet", "RK44"), default="VelocityVerlet", help="time integrator")
     p.add_argument(
         "--connection-law",
         choices=("isotropic", "linear", "polynomial"),
@@ -109,9 +136,7 @@ def make_settings(args: argparse.Namespace, speed_kmh: float, rig: Any = None) -
         )
     except ValidationError as exc:
         first = exc.errors()[0]
-        field = ".".join(str(x) for x in first["loc"]) or (
-            "window_s" if "window_s" in first["msg"] else "settings"
-        )
+        field = ".".join(str(x) for x in first["loc"]) or ("window_s" if "window_s" in first["msg"] else "settings")
         option = {
             "speed_kmh": "--speed-kmh",
             "end_time_s": "--end-time",

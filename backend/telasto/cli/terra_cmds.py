@@ -156,9 +156,7 @@ def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
     """Add ``telasto terra`` and its sub-commands."""
     terra = sub.add_parser("terra", help="terramechanics: track tractive performance on snow")
     terra_sub = terra.add_subparsers(dest="terra_command", required=True)
-    _add_case_command(terra_sub, "track", "tractive performance of one track at one slip").set_defaults(
-        func=_track
-    )
+    _add_case_command(terra_sub, "track", "tractive performance of one track at one slip").set_defaults(func=_track)
     curve = _add_case_command(terra_sub, "curve", "tractive effort and drawbar pull over slip 0-100 %")
     curve.add_argument("--points", type=int, help="number of slips from 0 to 1 (default 21)")
     curve.set_defaults(func=_curve)

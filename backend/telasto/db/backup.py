@@ -113,8 +113,14 @@ def _write_table(connection: Connection, table: Table, archive: zipfile.ZipFile)
     order = list(table.primary_key.columns) or list(table.columns)
     with archive.open(f"tables/{table.name}.jsonl", "w") as handle:
         for row in connection.execute(select(table).order_by(*order)).mappings():
-            line = json.dumps({name: _encode(kinds[name], value) for name, value in row.items()},
-                              allow_nan=False, separators=(",", ":")).encode() + b"\n"  # fmt: skip
+            line = (
+                json.dumps(
+                    {name: _encode(kinds[name], value) for name, value in row.items()},
+                    allow_nan=False,
+                    separators=(",", ":"),
+                ).encode()
+                + b"\n"
+            )
             handle.write(line)
             digest.update(line)
             rows += 1
@@ -145,11 +151,14 @@ def backup(url: str, path: Path) -> dict[str, Any]:
 
 def _manifest(revision: str, dialect: str, summaries: list[TableSummary]) -> dict[str, Any]:
     return {
-        "format": FORMAT, "format_version": FORMAT_VERSION, "schema_revision": revision,
-        "telasto_version": __version__, "source_database": dialect,
+        "format": FORMAT,
+        "format_version": FORMAT_VERSION,
+        "schema_revision": revision,
+        "telasto_version": __version__,
+        "source_database": dialect,
         "created_at": datetime.now(UTC).isoformat(),
         "tables": [{"name": s.name, "rows": s.rows, "sha256": s.sha256} for s in summaries],
-    }  # fmt: skip
+    }
 
 
 def read_manifest(archive: zipfile.ZipFile, name: str) -> dict[str, Any]:
@@ -159,12 +168,16 @@ def read_manifest(archive: zipfile.ZipFile, name: str) -> dict[str, Any]:
     except (KeyError, ValueError) as exc:
         raise BackupError(f"{name}: not a telasto backup (no readable manifest.json)") from exc
     if manifest.get("format") != FORMAT or manifest.get("format_version") != FORMAT_VERSION:
-        raise BackupError(f"{name}: format {manifest.get('format')!r} v{manifest.get('format_version')}, "
-                          f"this telasto reads {FORMAT} v{FORMAT_VERSION}")  # fmt: skip
+        raise BackupError(
+            f"{name}: format {manifest.get('format')!r} v{manifest.get('format_version')}, "
+            f"this telasto reads {FORMAT} v{FORMAT_VERSION}"
+        )
     known = {script.revision for script in ScriptDirectory.from_config(alembic_config("sqlite://")).walk_revisions()}
     if manifest.get("schema_revision") not in known:
-        raise BackupError(f"{name}: schema revision {manifest.get('schema_revision')!r} is unknown to telasto "
-                          f"{__version__} (a newer telasto made it)")  # fmt: skip
+        raise BackupError(
+            f"{name}: schema revision {manifest.get('schema_revision')!r} is unknown to telasto "
+            f"{__version__} (a newer telasto made it)"
+        )
     expected = {table.name for table in tables()}
     for entry in manifest["tables"]:
         if entry["name"] not in expected:
@@ -251,6 +264,7 @@ def _migrate_to(engine: Engine, revision: str) -> None:
     with engine.connect() as connection:
         current = current_revision(connection)
     if current not in (None, revision):
-        raise BackupError(f"restore needs an empty database at schema revision {revision} (or none): "
-                          f"this one is at {current}")  # fmt: skip
+        raise BackupError(
+            f"restore needs an empty database at schema revision {revision} (or none): this one is at {current}"
+        )
     upgrade_database(engine, revision)

@@ -63,9 +63,7 @@ class Job(Base):
     assembly_hash: Mapped[str] = mapped_column(String(128))
     settings: Mapped[dict[str, Any]] = mapped_column(JSON)
     settings_hash: Mapped[str] = mapped_column(String(64), index=True)
-    rig: Mapped[dict[str, Any]] = mapped_column(
-        JSON, doc="the resolved Type1Rig, so a worker needs no library"
-    )
+    rig: Mapped[dict[str, Any]] = mapped_column(JSON, doc="the resolved Type1Rig, so a worker needs no library")
     summary: Mapped[dict[str, Any] | None] = mapped_column(JSON, nullable=True)
     error: Mapped[str | None] = mapped_column(Text, nullable=True)
     progress: Mapped[float] = mapped_column(Float, default=0.0)

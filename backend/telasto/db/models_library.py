@@ -68,9 +68,7 @@ class DesignReference(Base):
     __tablename__ = "design_references"
 
     id: Mapped[int] = mapped_column(Integer, primary_key=True, autoincrement=True)
-    revision_id: Mapped[int] = mapped_column(
-        ForeignKey("design_revisions.id", ondelete="CASCADE"), index=True
-    )
+    revision_id: Mapped[int] = mapped_column(ForeignKey("design_revisions.id", ondelete="CASCADE"), index=True)
     kind: Mapped[str] = mapped_column(String(KIND_LENGTH), index=True)
     name: Mapped[str] = mapped_column(String(NAME_LENGTH), index=True)
 

@@ -22,9 +22,7 @@ def diff_specs(old: Any, new: Any, path: str = "") -> list[dict[str, Any]]:
         return changes
     if isinstance(old, list) and isinstance(new, list) and len(old) == len(new):
         return [
-            change
-            for i, (a, b) in enumerate(zip(old, new, strict=True))
-            for change in diff_specs(a, b, f"{path}[{i}]")
+            change for i, (a, b) in enumerate(zip(old, new, strict=True)) for change in diff_specs(a, b, f"{path}[{i}]")
         ]
     if old != new or type(old) is not type(new):
         return [{"path": path, "from": old, "to": new}]

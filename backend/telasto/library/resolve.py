@@ -94,9 +94,7 @@ def resolve_subsystem(source: SpecSource, spec: SubsystemSpec, role: str = "subs
     parameters = {name: definition.value for name, definition in template.parameters.items()}
     for name, quantity in spec.parameters.items():
         if name not in template.parameters:
-            raise ResolutionError(
-                f"{role}.parameters.{name}", f"not a parameter of template '{spec.based_on}'"
-            )
+            raise ResolutionError(f"{role}.parameters.{name}", f"not a parameter of template '{spec.based_on}'")
         try:
             check_parameter_value(template.parameters[name], quantity.value)
         except ValueError as exc:
@@ -106,13 +104,9 @@ def resolve_subsystem(source: SpecSource, spec: SubsystemSpec, role: str = "subs
     hardpoints = {name: point.xyz_mm() for name, point in template.hardpoints.items()}
     for name, point in spec.hardpoints.items():
         if name not in template.hardpoints:
-            raise ResolutionError(
-                f"{role}.hardpoints.{name}", f"not a hardpoint of template '{spec.based_on}'"
-            )
+            raise ResolutionError(f"{role}.hardpoints.{name}", f"not a hardpoint of template '{spec.based_on}'")
         if name.startswith("hpl_") and point.y_mm > 0:
-            raise ResolutionError(
-                f"{role}.hardpoints.{name}.y_mm", f"a left point has y <= 0, got {point.y_mm}"
-            )
+            raise ResolutionError(f"{role}.hardpoints.{name}.y_mm", f"a left point has y <= 0, got {point.y_mm}")
         hardpoints[name] = point.xyz_mm()
     return ResolvedSubsystem(
         role=role,
@@ -159,9 +153,7 @@ def check_mounts(subsystems: list[ResolvedSubsystem]) -> None:
         for name, mount in sub.template.mounts.items():
             if mount.direction == "output":
                 if name in outputs:
-                    raise ResolutionError(
-                        f"mounts.{name}", f"output given twice ({outputs[name]} and {sub.role})"
-                    )
+                    raise ResolutionError(f"mounts.{name}", f"output given twice ({outputs[name]} and {sub.role})")
                 outputs[name] = sub.role
     for sub in subsystems:
         for name, mount in sub.template.mounts.items():
@@ -189,8 +181,7 @@ def resolve_assembly(source: SpecSource, name: str, revision: int | None = None)
     stored = source.get("assemblies", name, revision)
     assembly = cast(AssemblySpec, stored.spec)
     subsystems = {
-        role: _resolve_ref(source, ref, role, f"subsystems.{role}")
-        for role, ref in assembly.subsystems.items()
+        role: _resolve_ref(source, ref, role, f"subsystems.{role}") for role, ref in assembly.subsystems.items()
     }
     test_rig = _resolve_ref(source, assembly.test_rig, "test_rig", "test_rig")
     if test_rig.kind != "test_rig":

@@ -31,15 +31,11 @@ def _ordered(specs: list[StoredSpec]) -> list[StoredSpec]:
 def _apply(session: Session, stored: StoredSpec) -> bool:
     """Store one seed revision if needed; True when something was written."""
     kind = KIND_OF_TYPE[stored.spec.type]
-    item = session.scalar(
-        select(DesignItem).where(DesignItem.kind == kind, DesignItem.name == stored.spec.name)
-    )
+    item = session.scalar(select(DesignItem).where(DesignItem.kind == kind, DesignItem.name == stored.spec.name))
     if item is None:
         service.store_new(session, stored.spec, SEED_USER)
         return True
-    hashes = set(
-        session.scalars(select(DesignRevision.content_hash).where(DesignRevision.item_id == item.id))
-    )
+    hashes = set(session.scalars(select(DesignRevision.content_hash).where(DesignRevision.item_id == item.id)))
     if stored.content_hash in hashes:
         return False
     latest = service.get_revision(session, kind, item.name)

@@ -58,9 +58,7 @@ class FileLibrary:
     def get(self, kind: str, name: str, revision: int | None = None) -> StoredSpec:
         history = self.revisions.get((kind, name))
         if not history:
-            raise MissingSpecError(
-                kind, f"no {kind[:-1] if kind != 'assemblies' else 'assembly'} named '{name}'"
-            )
+            raise MissingSpecError(kind, f"no {kind[:-1] if kind != 'assemblies' else 'assembly'} named '{name}'")
         if revision is None:
             return history[-1]
         if not 1 <= revision <= len(history):

@@ -178,9 +178,7 @@ def check_writable(session: Session, item: DesignItem) -> None:
     if item.project_id not in visible_projects(session) or not scope.can(READ, item.project_id):
         raise NotFoundError(f"no item named '{item.name}'", "name")
     if not scope.can(WRITE, item.project_id):
-        raise ForbiddenError(
-            f"'{item.name}' is read-only for {scope.user} (project {item.project_id})", "name"
-        )
+        raise ForbiddenError(f"'{item.name}' is read-only for {scope.user} (project {item.project_id})", "name")
 
 
 def write_project(session: Session, user: str) -> int:
@@ -229,9 +227,14 @@ def store_new(session: Session, spec: Spec, user: str) -> DesignRevision:
     check_references(session, spec)
     now = _now()
     item = DesignItem(
-        project_id=project_id, kind=kind, name=spec.name, template="", latest_revision=0, created_at=now,
+        project_id=project_id,
+        kind=kind,
+        name=spec.name,
+        template="",
+        latest_revision=0,
+        created_at=now,
         updated_at=now,
-    )  # fmt: skip
+    )
     session.add(item)
     return add_revision(session, item, spec, user)
 
@@ -268,18 +271,14 @@ def create(session: Session, kind: str, data: Any, user: str) -> DesignRevision:
     return row
 
 
-def update(
-    session: Session, kind: str, name: str, base_revision: int, data: Any, user: str
-) -> DesignRevision:
+def update(session: Session, kind: str, name: str, base_revision: int, data: Any, user: str) -> DesignRevision:
     """A new revision of ``name`` based on ``base_revision``; unchanged content returns the latest as is."""
     try:
         item = _item(session, kind, name, for_update=True)
         check_writable(session, item)
         spec = validate_spec(data, kind)
         if spec.name != name:
-            raise InvalidSpecError(
-                f"the spec is named '{spec.name}', the URL '{name}' (rename is not an edit)", "name"
-            )
+            raise InvalidSpecError(f"the spec is named '{spec.name}', the URL '{name}' (rename is not an edit)", "name")
         if base_revision != item.latest_revision:
             raise ConflictError(
                 f"base revision {base_revision} is stale: the latest is {item.latest_revision}",
@@ -341,9 +340,7 @@ def list_revisions(session: Session, kind: str, name: str) -> list[DesignRevisio
     return list(_item(session, kind, name).revisions)
 
 
-def diff(
-    session: Session, kind: str, name: str, from_revision: int, to_revision: int
-) -> list[dict[str, Any]]:
+def diff(session: Session, kind: str, name: str, from_revision: int, to_revision: int) -> list[dict[str, Any]]:
     old = get_revision(session, kind, name, from_revision)
     new = get_revision(session, kind, name, to_revision)
     return diff_specs(old.spec, new.spec)
@@ -372,9 +369,7 @@ def delete(session: Session, kind: str, name: str) -> None:
 def _referrers(session: Session, users: Sequence[Any]) -> str:
     """The referring items the principal may see by name; the others only counted (their names do not leak)."""
     scope = scope_of(session)
-    shown = [
-        f"{k[:-1] if k != 'assemblies' else 'assembly'} '{n}'" for k, n, p in users if scope.can(READ, p)
-    ]
+    shown = [f"{k[:-1] if k != 'assemblies' else 'assembly'} '{n}'" for k, n, p in users if scope.can(READ, p)]
     hidden = len(users) - len(shown)
     return ", ".join(shown + ([f"{hidden} item(s) of other projects"] if hidden else []))
 
@@ -417,5 +412,13 @@ def as_spec(row: DesignRevision) -> Spec:
 
 
 __all__ = [
-    "LibraryError", "Page", "create", "update", "get_revision", "list_latest", "delete", "load_rig", "load_vehicle_rig"
-]  # fmt: skip
+    "LibraryError",
+    "Page",
+    "create",
+    "update",
+    "get_revision",
+    "list_latest",
+    "delete",
+    "load_rig",
+    "load_vehicle_rig",
+]

@@ -67,9 +67,7 @@ def _xz_m(sub: ResolvedSubsystem, hardpoint: str) -> Point2:
     return (x_mm / MM_PER_M, z_mm / MM_PER_M)
 
 
-def _track_contact(
-    resolved: ResolvedAssembly, sub: ResolvedSubsystem, part: str
-) -> tuple[str, ContactParams]:
+def _track_contact(resolved: ResolvedAssembly, sub: ResolvedSubsystem, part: str) -> tuple[str, ContactParams]:
     """(material name, contact parameters) of the contact between ``part`` and the track."""
     for contact in sub.template.contacts.values():
         if contact.part_i == part and contact.part_j == "track":
@@ -81,9 +79,7 @@ def _wheel_radius_m(sub: ResolvedSubsystem, part: str) -> float:
     for contact in sub.template.contacts.values():
         if contact.part_i == part and contact.part_j == "track" and contact.radius is not None:
             return sub.parameters[contact.radius] / MM_PER_M
-    raise ResolutionError(
-        f"subsystems.{sub.role}.contacts", f"wheel '{part}' has no contact radius parameter"
-    )
+    raise ResolutionError(f"subsystems.{sub.role}.contacts", f"wheel '{part}' has no contact radius parameter")
 
 
 def wheel_positions(sub: ResolvedSubsystem, part_name: str) -> list[tuple[str, str]]:

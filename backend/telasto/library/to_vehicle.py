@@ -71,9 +71,7 @@ def _linkage(sub: ResolvedSubsystem) -> tuple[PlanarBody, ...]:
         if name in WHEEL_ROLES or name in LUMPED_INTO_RAILS:
             continue
         mass = part.mass_kg + (extra if name == "rails" else 0.0)
-        bodies.append(
-            PlanarBody(name=name, cm=xz(sub, part.cm_at), mass_kg=mass, inertia_kgm2=part.inertia.iyy_kgm2)
-        )
+        bodies.append(PlanarBody(name=name, cm=xz(sub, part.cm_at), mass_kg=mass, inertia_kgm2=part.inertia.iyy_kgm2))
     return tuple(bodies)
 
 
@@ -158,9 +156,7 @@ def _front(resolved: ResolvedAssembly, sub: ResolvedSubsystem, skis: bool) -> Fr
     )
     contact = next((ct for ct in sub.template.contacts.values() if ct.part_j == "terrain"), None)
     if contact is None:
-        raise ResolutionError(
-            f"subsystems.{sub.role}.contacts", "no contact of the skis/wheels with the terrain"
-        )
+        raise ResolutionError(f"subsystems.{sub.role}.contacts", "no contact of the skis/wheels with the terrain")
     return FrontSuspension(
         kind="skis" if skis else "wheels",
         center=xz(sub, "hpl_ski_bushing_line_loc"),
@@ -183,9 +179,7 @@ def _terrain(resolved: ResolvedAssembly, sub: ResolvedSubsystem) -> HardRoad | S
     if surface == "hard_road":
         contact = next(iter(sub.template.contacts.values()), None)
         if contact is None or contact.material not in resolved.materials:
-            raise ResolutionError(
-                f"subsystems.{sub.role}.contacts", "a hard road needs a road-track material"
-            )
+            raise ResolutionError(f"subsystems.{sub.role}.contacts", "a hard road needs a road-track material")
         return HardRoad(surface_z_m=z, contact=hard_road_contact(resolved.materials[contact.material]))
     name = getattr(sub.template, "soil", None)
     if name is None:
@@ -249,9 +243,7 @@ def launch(test_rig: ResolvedSubsystem) -> Launch:
 def vehicle_from_resolved(resolved: ResolvedAssembly, towing_force_n: float = 0.0) -> VehicleRig:
     """The full vehicle of a resolved type-2/-3 assembly; the terrain's surface decides type 2 or 3."""
     if resolved.rig not in ("type2", "type3"):
-        raise ResolutionError(
-            "test_rig", f"assembly '{resolved.name}' uses a {resolved.rig} rig, not type2/3"
-        )
+        raise ResolutionError("test_rig", f"assembly '{resolved.name}' uses a {resolved.rig} rig, not type2/3")
     for kind in ("chassis", "front_suspension", "terrain"):
         if not any(s.kind == kind for s in resolved.subsystems.values()):
             raise ResolutionError(f"subsystems.{kind}", f"a {resolved.rig} assembly needs a {kind} subsystem")
@@ -303,18 +295,22 @@ def vehicle_with_terrain(rig: VehicleRig, source: SpecSource, terrain_name: str)
     if sub.kind != "terrain":
         raise ResolutionError("terrain", f"'{terrain_name}' is a {sub.kind} subsystem, not a terrain")
     materials = {
-        c.material: cast(MaterialSpec, source.get("materials", c.material).spec)
-        for c in sub.template.contacts.values()
+        c.material: cast(MaterialSpec, source.get("materials", c.material).spec) for c in sub.template.contacts.values()
     }
     shell = ResolvedAssembly(
-        name=rig.assembly_name, revision=0, content_hash="", rig=rig.kind, subsystems={}, test_rig=sub,
+        name=rig.assembly_name,
+        revision=0,
+        content_hash="",
+        rig=rig.kind,
+        subsystems={},
+        test_rig=sub,
         materials=materials,
-    )  # fmt: skip
+    )
     terrain = _terrain(shell, sub)
     soft = terrain.kind == "soft_soil"
-    air = None if rig.aero is None else rig.aero.model_copy(
-        update={"air_density_kg_m3": param(sub, "air_density_kg_m3")}
-    )  # fmt: skip
+    air = (
+        None if rig.aero is None else rig.aero.model_copy(update={"air_density_kg_m3": param(sub, "air_density_kg_m3")})
+    )
     placed = rig.model_copy(
         update={
             "terrain": terrain,

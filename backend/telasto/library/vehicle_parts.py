@@ -82,13 +82,17 @@ def stops(sub: ResolvedSubsystem, bodies: set[str]) -> tuple[OneSidedStop, ...]:
         closing = _closing_direction(sub, el.part_i, el.part_j, at, where)
         stops.append(
             OneSidedStop(
-                name=name, sense="compression", body_i=el.part_i, body_j=el.part_j,
-                i_at=_point2(at + STOP_LEVER_M * closing), j_at=_point2(at),
+                name=name,
+                sense="compression",
+                body_i=el.part_i,
+                body_j=el.part_j,
+                i_at=_point2(at + STOP_LEVER_M * closing),
+                j_at=_point2(at),
                 stiffness_n_per_m=param(sub, el.stiffness),
                 damping_ns_per_m=0.0 if el.damping is None else param(sub, el.damping),
                 free_length_m=STOP_LEVER_M - param(sub, el.free_length) / MM_PER_M,
             )
-        )  # fmt: skip
+        )
     return tuple(stops)
 
 
@@ -114,13 +118,13 @@ def _closing_direction(sub: ResolvedSubsystem, base: str, follower: str, at: np.
     for coupler in parts:
         b = joints.get(frozenset((follower, coupler)))
         rockers = [
-            r for r in parts
-            if r != follower and {frozenset((base, r)), frozenset((r, coupler))} <= joints.keys()
-        ]  # fmt: skip
+            r for r in parts if r != follower and {frozenset((base, r)), frozenset((r, coupler))} <= joints.keys()
+        ]
         springs = [
-            f for f in sub.template.force_elements.values()
+            f
+            for f in sub.template.force_elements.values()
             if f.type == "spring_damper" and {f.part_i, f.part_j} == {base, coupler} and f.j_at is not None
-        ]  # fmt: skip
+        ]
         if a is None or b is None or coupler == base or not rockers or not springs:
             continue
         p, q = joints[frozenset((base, rockers[0]))], joints[frozenset((rockers[0], coupler))]
@@ -132,6 +136,7 @@ def _closing_direction(sub: ResolvedSubsystem, base: str, follower: str, at: np.
         rate = float((v_b + omega * _cross_z(d - b)) @ (d - u)) / float(np.linalg.norm(d - u))
         return -math.copysign(1.0, rate) * _cross_z(at - a) / float(np.linalg.norm(at - a))
     raise ResolutionError(
-        where, "coincident stop points need a four-bar (arm, swing, rails, pull truss) with a spring between "
+        where,
+        "coincident stop points need a four-bar (arm, swing, rails, pull truss) with a spring between "
         "the arm and the rails to give the bump direction",
-    )  # fmt: skip
+    )

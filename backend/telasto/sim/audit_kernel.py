@@ -30,9 +30,15 @@ def _work(rec_f: np.ndarray, b: int, row: int, i: int, v_prev: np.ndarray, v: np
 
 @njit(cache=True)
 def settle_step(
-    rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, idx: np.ndarray, v_prev: np.ndarray, v: np.ndarray,
-    quarter_step_s: float, energy_j: np.ndarray,
-) -> None:  # fmt: skip
+    rec_i: np.ndarray,
+    rec_f: np.ndarray,
+    rs: np.ndarray,
+    idx: np.ndarray,
+    v_prev: np.ndarray,
+    v: np.ndarray,
+    quarter_step_s: float,
+    energy_j: np.ndarray,
+) -> None:
     """Add to ``energy_j[slot]`` the work (J) the logged forces of the last two calls take from the system over
     the step from the end-of-step velocities ``v_prev`` to ``v`` (system ODE2 vectors; ``idx``: each element
     node's first index), h / 4 (F(n) + F(n+1)) . (v(n) + v(n+1)) with ``quarter_step_s`` = h / 4 (0: the step

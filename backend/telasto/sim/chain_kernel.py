@@ -49,9 +49,16 @@ def _advance_clock(clock: np.ndarray, memory: np.ndarray, t: float) -> bool:
 
 @njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _branch_force(
-    memory: np.ndarray, m: int, j: int, x: float, first: bool, branches: np.ndarray, step: np.ndarray,
-    power: np.ndarray, want_power: bool,
-) -> float:  # fmt: skip
+    memory: np.ndarray,
+    m: int,
+    j: int,
+    x: float,
+    first: bool,
+    branches: np.ndarray,
+    step: np.ndarray,
+    power: np.ndarray,
+    want_power: bool,
+) -> float:
     """Sum of direction j's branch stresses of joint m at deformation x (trial row updated); adds to
     ``power[j]`` (if ``want_power``) the dashpots' power sigma^2 / c (c = k tau), averaged over the step since
     the accepted state (exact for the deformation linear in the step, closed form; the audit multiplies it by
@@ -173,9 +180,22 @@ def chain_forces(
 
 @njit(cache=True, inline="always")
 def _log_joint(
-    log: tuple[np.ndarray, np.ndarray, np.ndarray], s: np.ndarray, a: int, b: int, rx: float, ry: float,
-    fx: float, fy: float, ex: float, ey: float, u: float, v: float, d_l: float, d_s: float, d_b: float,
-) -> None:  # fmt: skip
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
+    s: np.ndarray,
+    a: int,
+    b: int,
+    rx: float,
+    ry: float,
+    fx: float,
+    fy: float,
+    ex: float,
+    ey: float,
+    u: float,
+    v: float,
+    d_l: float,
+    d_s: float,
+    d_b: float,
+) -> None:
     """Log joint a-b's non-elastic forces d_l (along), d_s (across), d_b (bending moment) as ``chain_forces``
     applies them: at the rear joint (rx, ry) of a and the front joint (fx, fy) of b, with the frame moments."""
     _, rec_f, rs = log

@@ -63,8 +63,7 @@ def friction_matrix(rig: Type1Rig) -> np.ndarray:
 def _arc_points(piece: Any, radius: float, a0: float, a1: float) -> list[tuple[float, float]]:
     n = max(2, int(math.ceil(abs(a1 - a0) / ARC_FACET_RAD)) + 1)
     return [
-        (piece.center[0] + radius * math.cos(a), piece.center[1] + radius * math.sin(a))
-        for a in np.linspace(a0, a1, n)
+        (piece.center[0] + radius * math.cos(a), piece.center[1] + radius * math.sin(a)) for a in np.linspace(a0, a1, n)
     ]
 
 
@@ -72,9 +71,7 @@ def rail_surface_polyline(wrap: TrackWrap, r_joint: float) -> list[tuple[float, 
     """The rail's sliding surface in travel order: tip arc, straight run, rounded rear end (x_m, z_m)."""
     tip = next(p for p in wrap.path.pieces if p.is_arc and p.holder == "rail_front_tip")
     rear = next(p for p in wrap.path.pieces if p.is_arc and p.holder == "rail_rear_end")
-    pts = _arc_points(
-        tip, tip.radius_m - r_joint, tip.angle0_rad - TIP_EXTRA_SWEEP_RAD, tip.angle0_rad + tip.sweep_rad
-    )
+    pts = _arc_points(tip, tip.radius_m - r_joint, tip.angle0_rad - TIP_EXTRA_SWEEP_RAD, tip.angle0_rad + tip.sweep_rad)
     pts += _arc_points(
         rear, rear.radius_m - r_joint, rear.angle0_rad, rear.angle0_rad + rear.sweep_rad + TIP_EXTRA_SWEEP_RAD
     )
@@ -179,9 +176,7 @@ def add_general_contact(
     return gc
 
 
-def _add_sprocket_spheres(
-    mbs: Any, gc: Any, rig: Type1Rig, markers: dict[str, Any], phase: float, r_j: float
-) -> None:
+def _add_sprocket_spheres(mbs: Any, gc: Any, rig: Type1Rig, markers: dict[str, Any], phase: float, r_j: float) -> None:
     """The rim the belt rests on and one sphere per tooth (knob) on the pitch circle."""
     s = rig.sprocket
     lin = linear_contact(s.contact)

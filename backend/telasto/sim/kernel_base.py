@@ -61,9 +61,18 @@ def point_velocity(s: np.ndarray, node: int, px: float, py: float) -> tuple[floa
 
 @njit(cache=True, inline="always")  # inlined: no reference counting of the log's arrays per record
 def log_force(
-    rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, slot: int, s: np.ndarray, node: int,
-    px: float, py: float, fx: float, fy: float, moment: float,
-) -> None:  # fmt: skip
+    rec_i: np.ndarray,
+    rec_f: np.ndarray,
+    rs: np.ndarray,
+    slot: int,
+    s: np.ndarray,
+    node: int,
+    px: float,
+    py: float,
+    fx: float,
+    fy: float,
+    moment: float,
+) -> None:
     """Log force (fx, fy) at world (px, py) plus ``moment`` on ``node`` under ``slot`` (when the log is on)."""
     if node < 0 or rs[S_ON] == 0:
         return
@@ -83,9 +92,18 @@ def log_force(
 
 @njit(cache=True, inline="always")
 def log_dense(
-    rec_f: np.ndarray, rs: np.ndarray, n_nodes: int, slot: int, s: np.ndarray, node: int,
-    px: float, py: float, fx: float, fy: float, moment: float,
-) -> None:  # fmt: skip
+    rec_f: np.ndarray,
+    rs: np.ndarray,
+    n_nodes: int,
+    slot: int,
+    s: np.ndarray,
+    node: int,
+    px: float,
+    py: float,
+    fx: float,
+    fy: float,
+    moment: float,
+) -> None:
     """Add force (fx, fy) at world (px, py) plus ``moment`` on ``node`` to the dense rows of belt slot ``slot``
     (0-2; the caller checks that the log is on)."""
     row = slot * n_nodes + node

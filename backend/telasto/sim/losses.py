@@ -98,7 +98,7 @@ class LossAudit:
         rec_i, rec_f, rs = source.log
         v = mbs.systemData.GetODE2Coordinates_t(copy=False)
         if self._last is None:  # switch the log on: the next call is the first one logged
-            rs[: S_POWER] = 0
+            rs[:S_POWER] = 0
             rec_f[:] = 0.0
             rs[S_ON] = 1
             self._v_prev[:] = v

@@ -221,9 +221,15 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
         wheels = {w.name: holder_markers[w.name] for w in rig.wheels}
         contact: Any = add_track_element(
-            mbs, rig, wrap, segments[0], Holders(holder_markers["sprocket"], wheels, ground_marker), phase,
-            compiled_chain, bearing_losses(rig, holder_markers, ground_marker),
-        )  # fmt: skip
+            mbs,
+            rig,
+            wrap,
+            segments[0],
+            Holders(holder_markers["sprocket"], wheels, ground_marker),
+            phase,
+            compiled_chain,
+            bearing_losses(rig, holder_markers, ground_marker),
+        )
     else:
         # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
         weight = rig.track.segment_mass_kg * rig.gravity_m_s2
@@ -297,13 +303,22 @@ def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -
     for w in rig.wheels:
         c = _bearing_damping(w.mass_kg)
         loss = BearingLoss(
-            w.name, markers[w.name], ground_marker, c, c,
-            friction_torque_nm=w.bearing_torque_nm, friction_zone_rad_s=BEARING_FRICTION_ZONE_RAD_S,
-        )  # fmt: skip
+            w.name,
+            markers[w.name],
+            ground_marker,
+            c,
+            c,
+            friction_torque_nm=w.bearing_torque_nm,
+            friction_zone_rad_s=BEARING_FRICTION_ZONE_RAD_S,
+        )
         if w.on_tensioner:
             e = rail_direction(rig)
-            loss = replace(loss, damping_along_ns_per_m=rig.tensioner.damping_ns_per_m,
-                           axis=(float(e[0]), float(e[1])), kind="tensioner")  # fmt: skip
+            loss = replace(
+                loss,
+                damping_along_ns_per_m=rig.tensioner.damping_ns_per_m,
+                axis=(float(e[0]), float(e[1])),
+                kind="tensioner",
+            )
         out.append(loss)
     return tuple(out)
 

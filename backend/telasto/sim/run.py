@@ -48,9 +48,7 @@ def per_body_mass_inverse(mbs: Any) -> bool:
     compiled track element, which only adds forces (the unchecked ``exudynCPPfast`` skips it; results equal)."""
     if exudyn_module() == "exudynCPPfast":
         return True
-    return not any(
-        mbs.GetObject(i)["objectType"] == "GenericODE2" for i in range(mbs.systemData.NumberOfObjects())
-    )
+    return not any(mbs.GetObject(i)["objectType"] == "GenericODE2" for i in range(mbs.systemData.NumberOfObjects()))
 
 
 def _solver_type(name: str) -> Any:
@@ -90,8 +88,11 @@ def simulate(
         warm = warm_source_state(settings)
         source_cpu_s = time.process_time() - cpu_started  # 0 when the state was kept: the jobs' CPU, honestly
         try:
-            result = (_simulate(rig, settings, on_progress, warm) if warm is not None
-                      else _from_rest(rig, settings, on_progress, "the source run did not succeed"))  # fmt: skip
+            result = (
+                _simulate(rig, settings, on_progress, warm)
+                if warm is not None
+                else _from_rest(rig, settings, on_progress, "the source run did not succeed")
+            )
         except warm_start.WarmStartError as exc:
             result = _from_rest(rig, settings, on_progress, str(exc))
         result.summary["warm_source_cpu_s"] = source_cpu_s
@@ -168,9 +169,13 @@ def _simulate(
 
 
 def simulate_warm(
-    rig: Type1Rig, settings: SimSettings, warm: WarmState | None, settle_s: float, average_s: float,
+    rig: Type1Rig,
+    settings: SimSettings,
+    warm: WarmState | None,
+    settle_s: float,
+    average_s: float,
     on_progress: ProgressCallback | None = None,
-) -> SimResult:  # fmt: skip
+) -> SimResult:
     """From ``warm`` (``settle_s`` settling, ``average_s`` averaging after its time) when it fits the rig and
     the speed, else from rest with ``settings`` (the summary's ``warm_start_refused`` says why)."""
     if warm is not None:

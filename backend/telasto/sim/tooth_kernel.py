@@ -64,10 +64,21 @@ def polygon_gap(px: float, py: float, poly: np.ndarray) -> tuple[float, float, f
 
 @njit(cache=True, inline="always")  # no call and no reference counts of its arrays
 def _impact(
-    out: np.ndarray, power: np.ndarray, slot: int, s: np.ndarray, seg_node: int, holder: int,
-    px: float, py: float, nx: float, ny: float, depth: float, law: np.ndarray, v_reg: float,
+    out: np.ndarray,
+    power: np.ndarray,
+    slot: int,
+    s: np.ndarray,
+    seg_node: int,
+    holder: int,
+    px: float,
+    py: float,
+    nx: float,
+    ny: float,
+    depth: float,
+    law: np.ndarray,
+    v_reg: float,
     log: tuple[np.ndarray, np.ndarray, np.ndarray],
-) -> None:  # fmt: skip
+) -> None:
     """IMPACT at the contact point p (on the holder's surface), normal n from the holder to the segment; its
     normal force and friction logged under ``slot`` and ``slot + 1`` (``kernel_base.log_force``)."""
     vsx, vsy = _point_velocity(s, seg_node, px, py)
@@ -99,9 +110,18 @@ def _impact(
 
 @njit(cache=True)
 def tooth_forces(
-    s: np.ndarray, out: np.ndarray, power: np.ndarray, slot: int, seg: np.ndarray, edge: np.ndarray,
-    sprocket: int, teeth: np.ndarray, law: np.ndarray, v_reg: float, log: tuple[np.ndarray, np.ndarray, np.ndarray],
-) -> None:  # fmt: skip
+    s: np.ndarray,
+    out: np.ndarray,
+    power: np.ndarray,
+    slot: int,
+    seg: np.ndarray,
+    edge: np.ndarray,
+    sprocket: int,
+    teeth: np.ndarray,
+    law: np.ndarray,
+    v_reg: float,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> None:
     """Every segment's two tooth-hole edges against every tooth of the sprocket (node ``sprocket``).
 
     ``edge`` = [offset of each edge centre from the segment centre along its axis, edge radius, smallest and

@@ -133,10 +133,25 @@ class TrackElement:
         self._system = mbs.systemData
         # the kernel's arguments around (q, qt) and t, bound once: a call's 24 attribute reads cost ~1 us
         self._head = (
-            self.ref, self.idx, self.out, self.seg, self.bend_offsets, self.chain, self.sphere, self.circles,
-            self.lines, self.n_groups, self.v_reg, self.weight_n, self.seg_loads, self.power, self.bearings,
-            self.branches, self.memory, self.clock,
-        )  # fmt: skip
+            self.ref,
+            self.idx,
+            self.out,
+            self.seg,
+            self.bend_offsets,
+            self.chain,
+            self.sphere,
+            self.circles,
+            self.lines,
+            self.n_groups,
+            self.v_reg,
+            self.weight_n,
+            self.seg_loads,
+            self.power,
+            self.bearings,
+            self.branches,
+            self.memory,
+            self.clock,
+        )
         self._tail = (*self.tooth_arrays, *self.log)
 
     def forces(self, q: np.ndarray, qt: np.ndarray, t: float = 0.0) -> np.ndarray:
@@ -158,8 +173,9 @@ class TrackElement:
         VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
         than converting the argument lists."""
         sd = self._system  # (``forces`` inlined: a Python frame less per step)
-        _track_forces(sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t,
-                        *self._tail)  # fmt: skip
+        _track_forces(
+            sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t, *self._tail
+        )
         self.calls += 1
         return self.out.tolist()
 
@@ -217,8 +233,19 @@ def _bearing_rows(nodes: _Nodes, bearings: tuple[BearingLoss, ...], slots: Power
         anchor, tf = nodes.of_marker(b.anchor)
         ex, ey, _ = tf @ np.array([b.axis[0], b.axis[1], 0.0])  # the axis in the anchor node's frame
         slot = slots.pair(b.name, b.kind, "bearing_friction")
-        rows.append([node, anchor, b.damping_along_ns_per_m, b.damping_across_ns_per_m, ex, ey,
-                     b.friction_torque_nm, b.friction_zone_rad_s, slot])  # fmt: skip
+        rows.append(
+            [
+                node,
+                anchor,
+                b.damping_along_ns_per_m,
+                b.damping_across_ns_per_m,
+                ex,
+                ey,
+                b.friction_torque_nm,
+                b.friction_zone_rad_s,
+                slot,
+            ]
+        )
     return np.array(rows, dtype=float).reshape(-1, 9)
 
 

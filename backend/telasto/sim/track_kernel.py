@@ -158,8 +158,25 @@ def contact_forces(
             reach = circles[j, C_RADIUS] + r
             if abs(cx - centres[j, 0]) < reach and abs(cy - centres[j, 1]) < reach:
                 row = circles[j]
-                _contact(out, s, i, cx, cy, r, int(row[C_NODE]), centres[j, 0], centres[j, 1], reach,
-                         row[C_K], row[C_D], row[C_MU], v_reg, power, int(row[C_SLOT]), log)  # fmt: skip
+                _contact(
+                    out,
+                    s,
+                    i,
+                    cx,
+                    cy,
+                    r,
+                    int(row[C_NODE]),
+                    centres[j, 0],
+                    centres[j, 1],
+                    reach,
+                    row[C_K],
+                    row[C_D],
+                    row[C_MU],
+                    v_reg,
+                    power,
+                    int(row[C_SLOT]),
+                    log,
+                )
         best[:, 0] = np.inf
         for j in range(lines.shape[0]):
             ax, ay, bx, by = ends[j, 0], ends[j, 1], ends[j, 2], ends[j, 3]
@@ -176,9 +193,25 @@ def contact_forces(
         for g in range(n_groups):
             if best[g, 0] < r * r:
                 row = int(best[g, 3])
-                _contact(out, s, i, cx, cy, r, int(lines[row, L_NODE]), best[g, 1], best[g, 2], r,
-                         lines[row, L_K], lines[row, L_D], lines[row, L_MU], v_reg, power,
-                         int(lines[row, L_SLOT]), log)  # fmt: skip
+                _contact(
+                    out,
+                    s,
+                    i,
+                    cx,
+                    cy,
+                    r,
+                    int(lines[row, L_NODE]),
+                    best[g, 1],
+                    best[g, 2],
+                    r,
+                    lines[row, L_K],
+                    lines[row, L_D],
+                    lines[row, L_MU],
+                    v_reg,
+                    power,
+                    int(lines[row, L_SLOT]),
+                    log,
+                )
 
 
 @njit(cache=True)
@@ -276,11 +309,30 @@ def warm_up() -> None:
     """Compile (or load from numba's cache) the kernel once, so that a first run does not pay ~3 s for it."""
     n = 1
     track_forces(
-        np.zeros(3 * n), np.zeros(3 * n), np.zeros((n, 3)), np.zeros(n, dtype=np.int64), np.zeros(3 * n),
-        np.zeros(n, dtype=np.int64), np.zeros(n), np.zeros(7), np.array([0.01, 0.01]), np.zeros((0, 8)),
-        np.zeros((0, 10)), 1, 0.1, 0.0, np.zeros((n, 3)), np.zeros(3), np.zeros((0, 9)), np.ones((10, 1)),
-        np.zeros((2, n, 6)), np.zeros(3), 0.0, *no_teeth(), *new_log(1),
-    )  # fmt: skip
+        np.zeros(3 * n),
+        np.zeros(3 * n),
+        np.zeros((n, 3)),
+        np.zeros(n, dtype=np.int64),
+        np.zeros(3 * n),
+        np.zeros(n, dtype=np.int64),
+        np.zeros(n),
+        np.zeros(7),
+        np.array([0.01, 0.01]),
+        np.zeros((0, 8)),
+        np.zeros((0, 10)),
+        1,
+        0.1,
+        0.0,
+        np.zeros((n, 3)),
+        np.zeros(3),
+        np.zeros((0, 9)),
+        np.ones((10, 1)),
+        np.zeros((2, n, 6)),
+        np.zeros(3),
+        0.0,
+        *no_teeth(),
+        *new_log(1),
+    )
 
 
 if __name__ == "__main__":

@@ -52,13 +52,16 @@ def capture(built: BuiltModel, controller: Any, time_s: float, speed_kmh: float)
     memory = getattr(element, "memory", None)
     clock = getattr(element, "clock", None)
     return WarmState(
-        time_s=float(time_s), speed_kmh=float(speed_kmh), topology=topology_key(built),
+        time_s=float(time_s),
+        speed_kmh=float(speed_kmh),
+        topology=topology_key(built),
         system_state=[list(map(float, part)) for part in built.mbs.systemData.GetSystemState()],
         reference=_reference(built),
         memory=None if memory is None else np.asarray(memory).tolist(),
         clock=None if clock is None else [float(v) for v in clock],
-        controller_integral_rad=float(controller.integral_rad), controller_torque_nm=float(controller.torque_nm),
-    )  # fmt: skip
+        controller_integral_rad=float(controller.integral_rad),
+        controller_torque_nm=float(controller.torque_nm),
+    )
 
 
 def _reference(built: BuiltModel) -> list[float]:

@@ -47,10 +47,12 @@ class SimSettings(BaseModel):
         "as Exudyn connectors and GeneralContact (the reference formulation of the same laws)",
     )
     bodies_per_pitch: int = Field(
-        default=1, ge=1, le=8,
+        default=1,
+        ge=1,
+        le=8,
         description="rigid bodies per belt pitch (sim/refine.py): 1 is the thesis' polygon; more bend the belt "
         "more smoothly round the wheels (compiled track element, isotropic joints only)",
-    )  # fmt: skip
+    )
     connection_law: Literal["isotropic", "linear", "polynomial"] = Field(
         default="isotropic",
         description="segment connection (sim/chain.py): isotropic joint spring at the Table 1 secant (fastest), "

@@ -91,9 +91,7 @@ class FrontSuspension(_Frozen):
 
     kind: Literal["wheels", "skis"]
     center: Point2 = Field(description="wheel axle / ski centre at the nominal geometry")
-    radius_m: float = Field(
-        gt=0, description="wheel radius (for skis: the radius of the ski's contact curve)"
-    )
+    radius_m: float = Field(gt=0, description="wheel radius (for skis: the radius of the ski's contact curve)")
     mass_kg: float = Field(gt=0, description="unsprung mass of both sides")
     inertia_kgm2: float = Field(gt=0)
     wheel_rate_n_per_m: float = Field(gt=0)

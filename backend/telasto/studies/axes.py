@@ -22,17 +22,34 @@ def study_axes(session: Session, user: str, assembly: str, revision: int | None 
     base = _load_base(store, assembly, revision)
     catalogue = bridge.catalogue(store, base)
     parameters = [
-        {"path": f"{role}.{name}", "role": role, "name": name, "template": sub.template, "kind": decl.kind,
-         "unit": decl.unit, "min": decl.minimum, "max": decl.maximum,
-         "value": catalogue.current.get(f"{role}.{name}")}
+        {
+            "path": f"{role}.{name}",
+            "role": role,
+            "name": name,
+            "template": sub.template,
+            "kind": decl.kind,
+            "unit": decl.unit,
+            "min": decl.minimum,
+            "max": decl.maximum,
+            "value": catalogue.current.get(f"{role}.{name}"),
+        }
         for role, sub in sorted(catalogue.subsystems.items())
         for name, decl in sorted(sub.parameters.items())
-    ]  # fmt: skip
+    ]
     contacts = [
-        {"path": f"{role}.{CONTACTS}.{name}", "role": role, "name": name,
-         "value": catalogue.current.get(f"{role}.{CONTACTS}.{name}")}
+        {
+            "path": f"{role}.{CONTACTS}.{name}",
+            "role": role,
+            "name": name,
+            "value": catalogue.current.get(f"{role}.{CONTACTS}.{name}"),
+        }
         for role, sub in sorted(catalogue.subsystems.items())
         for name in sorted(sub.contacts)
-    ]  # fmt: skip
-    return {"assembly": assembly, "revision": base.revision, "parameters": parameters, "contacts": contacts,
-            "materials": sorted(catalogue.materials)}  # fmt: skip
+    ]
+    return {
+        "assembly": assembly,
+        "revision": base.revision,
+        "parameters": parameters,
+        "contacts": contacts,
+        "materials": sorted(catalogue.materials),
+    }

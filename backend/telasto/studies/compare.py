@@ -145,9 +145,7 @@ def _measured_row(record: RunRecord) -> Row:
     return row
 
 
-def budget_difference(
-    variant: Mapping[str, Any] | None, base: Mapping[str, Any] | None
-) -> dict[str, float] | None:
+def budget_difference(variant: Mapping[str, Any] | None, base: Mapping[str, Any] | None) -> dict[str, float] | None:
     """Per mechanism of two loss budgets, variant minus base (W), largest change first, with the motor's
     power, the kinetic energy's change and the remainder; None when either run has no budget."""
     if not variant or not base:

@@ -47,10 +47,24 @@ from telasto.studies.spec import RunSettings, StudySpec, VariantsExtension
 from telasto.studies.variants import Variant, VariantError, check_size, drop_no_ops, expand, validate
 
 __all__ = [
-    "StudyConfirmError", "StudyConflictError", "StudyError", "StudyForbiddenError", "StudyInputError", "StudyLimits",
-    "StudyNotFoundError", "cancel_study", "check_study", "comparison", "create_study", "extend_study", "get_study",
-    "list_studies", "progress", "run_records", "FINAL_STATES",
-]  # fmt: skip
+    "StudyConfirmError",
+    "StudyConflictError",
+    "StudyError",
+    "StudyForbiddenError",
+    "StudyInputError",
+    "StudyLimits",
+    "StudyNotFoundError",
+    "cancel_study",
+    "check_study",
+    "comparison",
+    "create_study",
+    "extend_study",
+    "get_study",
+    "list_studies",
+    "progress",
+    "run_records",
+    "FINAL_STATES",
+]
 
 
 @dataclass(frozen=True)
@@ -212,8 +226,14 @@ def create_study(
     runs_per_speed = 1 + (spec.uncertainty.samples if spec.uncertainty else 0)  # + the ensembles' runs
     fits = 2 * spec.uncertainty.samples if spec.uncertainty and spec.uncertainty.calibrate_to else 0  # 2 per sample
     total = len(variants) * len(spec.speeds_kmh) * runs_per_speed + fits
-    _check_size(len(variants), len(spec.speeds_kmh) * runs_per_speed, spec.max_jobs, spec.confirm, limits.max_jobs,
-                n_total=total)  # fmt: skip
+    _check_size(
+        len(variants),
+        len(spec.speeds_kmh) * runs_per_speed,
+        spec.max_jobs,
+        spec.confirm,
+        limits.max_jobs,
+        n_total=total,
+    )
     for new_spec in brought:
         store.put(new_spec)
     planned = _materialise(store, base, variants)

@@ -90,9 +90,7 @@ def _unit_factor(block: TeimBlock, key: str, table: dict[str, float]) -> float:
         raise TeimOrbitError(block.line, f"[UNITS] has no {key}")
     name = str(block.values[key]).strip().lower()
     if name not in table:
-        raise TeimOrbitError(
-            block.value_lines[key], f"unknown {key} unit {name!r}; known: {', '.join(table)}"
-        )
+        raise TeimOrbitError(block.value_lines[key], f"unknown {key} unit {name!r}; known: {', '.join(table)}")
     return table[name]
 
 
@@ -199,9 +197,7 @@ def _single_table(block: TeimBlock, columns: int) -> list[list[float | int | str
 
 def _check_count(block: TeimBlock, key: str, count: int) -> None:
     if key in block.values and int(_number(block, key)) != count:
-        raise TeimOrbitError(
-            block.value_lines[key], f"{key} = {block.values[key]} but the table has {count} rows"
-        )
+        raise TeimOrbitError(block.value_lines[key], f"{key} = {block.values[key]} but the table has {count} rows")
 
 
 def read_road(parsed: TeimFile) -> RoadData:

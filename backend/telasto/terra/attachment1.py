@@ -197,9 +197,7 @@ def _grouser_lines(pressure: float) -> list[AuditLine]:
             "(grousers ignored in the attachment)",
             None,
             None,
-            float(
-                grousers.grouser_force_per_width_n_per_m(GROUSER_HEIGHT_M, 0.0, pressure, COHESION_PA, phi)
-            ),
+            float(grousers.grouser_force_per_width_n_per_m(GROUSER_HEIGHT_M, 0.0, pressure, COHESION_PA, phi)),
             "N/m",
             "Terzaghi force of one grouser per metre of width, with q = p0 and WITHOUT the weight term: "
             "the attachment gives no unit weight of the snow.",

@@ -43,11 +43,7 @@ def grouser_force_per_width_n_per_m(
     """
     h = grouser_depth_m
     n_phi = flow_value(friction_angle_rad)
-    return (
-        0.5 * unit_weight_n_m3 * h * h * n_phi
-        + surcharge_pa * h * n_phi
-        + 2.0 * cohesion_pa * h * np.sqrt(n_phi)
-    )
+    return 0.5 * unit_weight_n_m3 * h * h * n_phi + surcharge_pa * h * n_phi + 2.0 * cohesion_pa * h * np.sqrt(n_phi)
 
 
 def bulldozing_length_limit_m(grouser_depth_m: FloatOrArray, friction_angle_rad: float) -> FloatOrArray:

@@ -37,15 +37,12 @@ def _pressure_and_sinkage(case: TrackCase, soil: SoilParameters) -> tuple[float,
     if not pressure < math.inf:
         raise TerraInputError("vertical_speed_m_s", "the damping term makes the pressure infinite")
     if pressure <= 0.0:
-        raise TerraInputError(
-            "vertical_speed_m_s", f"the damping term makes the pressure {pressure:.6g} Pa <= 0"
-        )
+        raise TerraInputError("vertical_speed_m_s", f"the damping term makes the pressure {pressure:.6g} Pa <= 0")
     modulus = relations.bekker_modulus(soil.kc, soil.kphi, case.width_m)
     if modulus <= 0.0:
         raise TerraInputError(
             "soil",
-            f"kc/b + kphi = {modulus:.6g} N/m^(n+2) <= 0 at width {case.width_m} m: "
-            "this snow cannot carry any load",
+            f"kc/b + kphi = {modulus:.6g} N/m^(n+2) <= 0 at width {case.width_m} m: this snow cannot carry any load",
         )
     sinkage = float(relations.bekker_sinkage_m(pressure, case.width_m, soil.n, soil.kc, soil.kphi))
     if not math.isfinite(sinkage):
@@ -53,8 +50,7 @@ def _pressure_and_sinkage(case: TrackCase, soil: SoilParameters) -> tuple[float,
     if case.max_sinkage_m is not None and sinkage > case.max_sinkage_m:
         raise TerraInputError(
             "max_sinkage_m",
-            f"the snow cannot carry the load: sinkage {sinkage:.4g} m exceeds "
-            f"max_sinkage_m {case.max_sinkage_m:.4g} m",
+            f"the snow cannot carry the load: sinkage {sinkage:.4g} m exceeds max_sinkage_m {case.max_sinkage_m:.4g} m",
         )
     return pressure, sinkage
 
@@ -119,9 +115,7 @@ def _grouser_results(
     unit_weight = case.soil_unit_weight_n_m3
     if unit_weight is None:
         unit_weight = 0.0
-        notes.append(
-            "soil_unit_weight_n_m3 not given: the weight term gamma h^2 N_phi / 2 of eq. 16 is left out"
-        )
+        notes.append("soil_unit_weight_n_m3 not given: the weight term gamma h^2 N_phi / 2 of eq. 16 is left out")
     # Why q = p0: the soil in front of a grouser is loaded by the track's base pressure (Wong's surcharge).
     notes.append("grouser force uses the track pressure p0 as Terzaghi's surcharge q")
     limit = float(grousers.bulldozing_length_limit_m(height, phi))
@@ -132,9 +126,7 @@ def _grouser_results(
         "bulldozing_length_limit_m": limit,
         # Side walls of the sheared soil block run along the whole contact on both sides (l_g = l).
         "side_wall_thrust_n": float(
-            grousers.side_wall_thrust_n(
-                case.contact_length_m, height, case.width_m, load_n, soil.cohesion_pa, phi
-            )
+            grousers.side_wall_thrust_n(case.contact_length_m, height, case.width_m, load_n, soil.cohesion_pa, phi)
         ),
     }
     if case.grouser_spacing_m is not None:
@@ -191,9 +183,7 @@ def _slip_curve(case: CurveCase) -> SlipCurve:
     resistance = float(relations.compaction_resistance_n(sinkage, case.width_m, soil.n, soil.kc, soil.kphi))
     slips = np.linspace(0.0, 1.0, case.slip_points)
     efforts = [_tractive_effort_n(case, soil, pressure, float(slip)) for slip in slips]
-    strength = float(
-        relations.shear_strength_pa(pressure, soil.cohesion_pa, math.radians(soil.friction_angle_deg))
-    )
+    strength = float(relations.shear_strength_pa(pressure, soil.cohesion_pa, math.radians(soil.friction_angle_deg)))
     curve = SlipCurve(
         slip=[float(s) for s in slips],
         tractive_effort_n=efforts,

@@ -58,9 +58,7 @@ def bekker_sinkage_m(
     """
     modulus = np.asarray(bekker_modulus(kc, kphi, width_m), dtype=float)
     if np.any(modulus <= 0.0):
-        raise ValueError(
-            f"kc/b + kphi = {float(np.min(modulus)):.6g} N/m^(n+2) <= 0: the soil carries no load"
-        )
+        raise ValueError(f"kc/b + kphi = {float(np.min(modulus)):.6g} N/m^(n+2) <= 0: the soil carries no load")
     return np.power(np.asarray(pressure_pa, dtype=float) / modulus, 1.0 / n)
 
 
@@ -110,9 +108,7 @@ def shear_displacement_m(
     return distance_along_m - (1.0 - slip) * horizontal_distance_m
 
 
-def shear_strength_pa(
-    pressure_pa: FloatOrArray, cohesion_pa: float, friction_angle_rad: float
-) -> FloatOrArray:
+def shear_strength_pa(pressure_pa: FloatOrArray, cohesion_pa: float, friction_angle_rad: float) -> FloatOrArray:
     """Mohr-Coulomb shear strength tau_max = c + p tan(phi) (thesis eq. 9; Wong p. 97)."""
     return cohesion_pa + pressure_pa * np.tan(friction_angle_rad)
 
@@ -189,9 +185,7 @@ def belly_drag_profile_n(
     Trapezoidal rule over ``lengths_m``; equals `belly_drag_n` for uniform samples.
     """
     angles = np.asarray(angles_rad, dtype=float)
-    along = np.asarray(pressures_pa, dtype=float) * np.sin(angles) + np.asarray(
-        shears_pa, dtype=float
-    ) * np.cos(angles)
+    along = np.asarray(pressures_pa, dtype=float) * np.sin(angles) + np.asarray(shears_pa, dtype=float) * np.cos(angles)
     return float(belly_width_m * np.trapezoid(along, np.asarray(lengths_m, dtype=float)))
 
 

@@ -45,17 +45,15 @@ class SoilParameters(BaseModel):
     shear_curve: Literal["janosi_hanamoto", "hump"] = Field(
         default="janosi_hanamoto", description="eq. 10 (Adams shear type 1) or eq. 21 (type 3, frozen snow)"
     )
-    residual_ratio_kr: Annotated[float, Field(strict=True, gt=0.0, le=1.0, allow_inf_nan=False)] | None = (
-        Field(default=None, description="K_r of eq. 21: residual shear / peak shear, 0 < K_r <= 1")
+    residual_ratio_kr: Annotated[float, Field(strict=True, gt=0.0, le=1.0, allow_inf_nan=False)] | None = Field(
+        default=None, description="K_r of eq. 21: residual shear / peak shear, 0 < K_r <= 1"
     )
     peak_displacement_kw_m: Positive | None = Field(default=None, description="K_w of eq. 21, m")
 
     @model_validator(mode="after")
     def _hump_needs_its_parameters(self) -> SoilParameters:
         if self.shear_curve == "hump":
-            missing = [
-                key for key in ("residual_ratio_kr", "peak_displacement_kw_m") if getattr(self, key) is None
-            ]
+            missing = [key for key in ("residual_ratio_kr", "peak_displacement_kw_m") if getattr(self, key) is None]
             if missing:
                 raise ValueError(f"shear_curve 'hump' needs {', '.join(missing)}")
         return self

@@ -132,9 +132,7 @@ class _Parser:
     def _open_block(self, name: str, line: int) -> None:
         name = name.strip().upper().replace(" ", "_")
         if name in self.file.blocks:
-            raise TeimOrbitError(
-                line, f"block [{name}] repeated (first on line {self.file.blocks[name].line})"
-            )
+            raise TeimOrbitError(line, f"block [{name}] repeated (first on line {self.file.blocks[name].line})")
         self.block = self.target = self.file.blocks[name] = TeimBlock(name, line)
         self.table = None
 
@@ -164,18 +162,14 @@ class _Parser:
         if not _KEY.match(key):
             raise TeimOrbitError(line, f"{key_text.strip()!r} is not a valid key")
         if key in target.values:
-            raise TeimOrbitError(
-                line, f"{key} repeated in [{target.name}] (first on line {target.value_lines[key]})"
-            )
+            raise TeimOrbitError(line, f"{key} repeated in [{target.name}] (first on line {target.value_lines[key]})")
         target.values[key] = parse_value(value_text, line)
         target.value_lines[key] = line
         self.table = None
 
     def _table_row(self, text: str, line: int) -> None:
         if self.table is None:
-            raise TeimOrbitError(
-                line, f"{text!r} is neither a header, a key = value pair nor a row of a table"
-            )
+            raise TeimOrbitError(line, f"{text!r} is neither a header, a key = value pair nor a row of a table")
         row = _split_row(text, line)
         if len(row) != len(self.table.columns):
             raise TeimOrbitError(

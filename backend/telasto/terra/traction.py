@@ -101,9 +101,7 @@ def tractive_effort_numerical_n(
     )
 
 
-def developed_fraction(
-    slip: npt.ArrayLike, length_m: float, shear_modulus_k_m: float
-) -> npt.NDArray[np.float64]:
+def developed_fraction(slip: npt.ArrayLike, length_m: float, shear_modulus_k_m: float) -> npt.NDArray[np.float64]:
     """1 - K/(i l) (1 - exp(-i l / K)): the fraction of the full shear strength developed over the contact.
 
     Written as 1 + expm1(-x)/x with x = i l / K, with its series x/2 - x^2/6 for small x (0 at i = 0), so it

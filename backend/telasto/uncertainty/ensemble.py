@@ -47,9 +47,7 @@ class PairedChange:
     verdict: Verdict
 
 
-def paired_change(
-    baseline: Sequence[float] | np.ndarray, variant: Sequence[float] | np.ndarray
-) -> PairedChange:
+def paired_change(baseline: Sequence[float] | np.ndarray, variant: Sequence[float] | np.ndarray) -> PairedChange:
     """The change variant - baseline judged on the samples both have (finite in both).
 
     Verdict: ``cheaper`` / ``dearer`` when the whole 90 % band lies below / above zero, ``equal`` when every

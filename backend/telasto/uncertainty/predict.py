@@ -113,9 +113,13 @@ def _calibrated(task: SampleTask, outcome: SampleOutcome) -> tuple[Type1Rig, dic
 
     x0 = task.rig.tensioner.target_tension_n
     tension, trace = fit_track_tension(
-        task.rig, evaluate=torque, start=(x0, x0 * 1.15), target_nm=calibration.torque_nm,
-        tolerance_nm=calibration.tolerance_nm, max_evaluations=calibration.max_evaluations,
-    )  # fmt: skip
+        task.rig,
+        evaluate=torque,
+        start=(x0, x0 * 1.15),
+        target_nm=calibration.torque_nm,
+        tolerance_nm=calibration.tolerance_nm,
+        max_evaluations=calibration.max_evaluations,
+    )
     outcome.fitted_tension_n, outcome.calibration_trace = tension, trace
     return with_track_tension(task.rig, tension), cached
 
@@ -159,8 +163,13 @@ def build_tasks(
     matrix = latin_hypercube(dimensions, samples, seed)
     names = [dim.name for dim in dimensions]
     tasks = [
-        SampleTask(i, rig_from_resolved(apply_values(resolved, sample_matrix_values(names, matrix, i))),
-                   tuple(speeds_kmh), plan, calibration)
+        SampleTask(
+            i,
+            rig_from_resolved(apply_values(resolved, sample_matrix_values(names, matrix, i))),
+            tuple(speeds_kmh),
+            plan,
+            calibration,
+        )
         for i in range(samples)
-    ]  # fmt: skip
+    ]
     return dimensions, matrix, tasks

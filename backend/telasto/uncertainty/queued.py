@@ -68,11 +68,17 @@ def create_ensemble(session: Session, request: Any, user: str, queue: Any = None
     except ValueError as exc:  # ResolutionError or a rig the sim refuses: the design, not a crash
         raise JobInputError("assembly", f"{request.assembly!r} cannot be sampled: {exc}") from exc
     ensemble = Ensemble(
-        project_id=project_id, assembly=request.assembly, revision=resolved.revision,
-        request=request.model_dump(mode="json"), dimensions=[_dim_dict(d) for d in dims],
-        matrix=matrix.tolist(), stage="calibrating" if calibration else "running", runs=[],
-        created_by=user, created_at=utcnow(),
-    )  # fmt: skip
+        project_id=project_id,
+        assembly=request.assembly,
+        revision=resolved.revision,
+        request=request.model_dump(mode="json"),
+        dimensions=[_dim_dict(d) for d in dims],
+        matrix=matrix.tolist(),
+        stage="calibrating" if calibration else "running",
+        runs=[],
+        created_by=user,
+        created_at=utcnow(),
+    )
     session.add(ensemble)
     session.commit()
     runs: list[dict[str, Any]] = []
@@ -81,11 +87,24 @@ def create_ensemble(session: Session, request: Any, user: str, queue: Any = None
             x0 = task.rig.tensioner.target_tension_n
             if calibration is not None:
                 for tension in (x0, x0 * SECOND_TENSION_FACTOR):
-                    runs.append(_queue_run(session, ensemble, task.rig, task.index, calibration.speed_kmh,
-                                           tension, "calibration", user, queue))  # fmt: skip
+                    runs.append(
+                        _queue_run(
+                            session,
+                            ensemble,
+                            task.rig,
+                            task.index,
+                            calibration.speed_kmh,
+                            tension,
+                            "calibration",
+                            user,
+                            queue,
+                        )
+                    )
             else:
-                runs += [_queue_run(session, ensemble, task.rig, task.index, s, x0, "run", user, queue)
-                         for s in request.speeds_kmh]  # fmt: skip
+                runs += [
+                    _queue_run(session, ensemble, task.rig, task.index, s, x0, "run", user, queue)
+                    for s in request.speeds_kmh
+                ]
     except JobError:  # nothing half-made stays behind: cancel what was queued, drop the ensemble
         session.rollback()
         _withdraw(session, ensemble, runs, user)
@@ -99,8 +118,9 @@ def _check_settings(request: Any) -> None:
     """The server's end-time limit and the simulation's own settings check, for every speed (names the field)."""
     interface.check_end_time(request.end_time_s, None)
     for speed in request.speeds_kmh:
-        body = JobCreate(assembly=request.assembly, speed_kmh=speed, end_time_s=request.end_time_s,
-                         window_s=tuple(request.window_s))  # fmt: skip
+        body = JobCreate(
+            assembly=request.assembly, speed_kmh=speed, end_time_s=request.end_time_s, window_s=tuple(request.window_s)
+        )
         interface.validate_sim_settings(body.sim_settings())
 
 
@@ -129,9 +149,16 @@ def _dimension(data: dict[str, Any]) -> Dimension:
 
 
 def _queue_run(
-    session: Session, ensemble: Ensemble, rig: Type1Rig, sample: int, speed: float, tension_n: float,
-    phase: str, user: str, queue: Any,
-) -> dict[str, Any]:  # fmt: skip
+    session: Session,
+    ensemble: Ensemble,
+    rig: Type1Rig,
+    sample: int,
+    speed: float,
+    tension_n: float,
+    phase: str,
+    user: str,
+    queue: Any,
+) -> dict[str, Any]:
     """Queue one run of a sample rig at a tension; its hash covers the sample and the tension (reuse-safe)."""
     digest = combined_hash([rig.assembly_hash, f"track_tension_n={tension_n!r}"])
     run_rig = with_track_tension(rig, tension_n).model_copy(update={"assembly_hash": digest})
@@ -145,9 +172,14 @@ def _queue_run(
         source = {"from_rig": warm["from_rig"], "from_end_time_s": body["end_time_s"]}
         solver = {**(solver or {}), "warm_start": source}
     job_request = JobCreate(
-        assembly=ensemble.assembly, revision=ensemble.revision, speed_kmh=speed, end_time_s=end_time_s,
-        window_s=window_s, priority=body.get("priority", 0), solver=solver,
-    )  # fmt: skip
+        assembly=ensemble.assembly,
+        revision=ensemble.revision,
+        speed_kmh=speed,
+        end_time_s=end_time_s,
+        window_s=window_s,
+        priority=body.get("priority", 0),
+        solver=solver,
+    )
     job = interface.submit(session, job_request, user, queue=queue, resolver=lambda *_: resolved)
     return {"sample": sample, "speed_kmh": speed, "phase": phase, "tension_n": tension_n, "job_id": job.id}
 
@@ -184,8 +216,10 @@ def advance(session: Session, ensemble: Ensemble, user: str, queue: Any = None) 
     for index, rig in enumerate(sample_rigs(session, ensemble)):
         tension = fits[index]
         if tension is not None:
-            runs += [_queue_run(session, ensemble, rig, index, s, tension, "run", ensemble.created_by, queue)
-                     for s in ensemble.request["speeds_kmh"]]  # fmt: skip
+            runs += [
+                _queue_run(session, ensemble, rig, index, s, tension, "run", ensemble.created_by, queue)
+                for s in ensemble.request["speeds_kmh"]
+            ]
     ensemble.runs = runs
     session.commit()
 
@@ -199,8 +233,9 @@ def calibration_fits(session: Session, ensemble: Ensemble) -> list[float | None]
     if any(jobs[run["job_id"]].state not in FINAL_STATES for run in ensemble.runs):
         return None
     target = ensemble.request["calibrate_to"]["torque_nm"]
-    return [fitted_tension(_calibration_points(ensemble.runs, jobs, index), target)
-            for index in range(len(ensemble.matrix))]  # fmt: skip
+    return [
+        fitted_tension(_calibration_points(ensemble.runs, jobs, index), target) for index in range(len(ensemble.matrix))
+    ]
 
 
 def claim(session: Session, ensemble: Ensemble, stage: str, new_stage: str) -> bool:
@@ -278,12 +313,21 @@ def report(session: Session, ensemble: Ensemble) -> dict[str, Any]:
     pending = sum(1 for run in ensemble.runs if jobs[run["job_id"]].state not in FINAL_STATES)
     expected = len(ensemble.matrix) * len(body["speeds_kmh"])
     header = {
-        "id": ensemble.id, "assembly": ensemble.assembly, "revision": ensemble.revision,
-        "samples": body["samples"], "seed": body["seed"], "calibrate_to": body.get("calibrate_to"),
-        "end_time_s": body["end_time_s"], "window_s": body["window_s"], "stage": ensemble.stage,
-        "jobs": states, "complete": ensemble.stage == "running" and pending == 0,
-        "runs_expected": expected, "created_by": ensemble.created_by, "runs": ensemble.runs,
-    }  # fmt: skip
+        "id": ensemble.id,
+        "assembly": ensemble.assembly,
+        "revision": ensemble.revision,
+        "samples": body["samples"],
+        "seed": body["seed"],
+        "calibrate_to": body.get("calibrate_to"),
+        "end_time_s": body["end_time_s"],
+        "window_s": body["window_s"],
+        "stage": ensemble.stage,
+        "jobs": states,
+        "complete": ensemble.stage == "running" and pending == 0,
+        "runs_expected": expected,
+        "created_by": ensemble.created_by,
+        "runs": ensemble.runs,
+    }
     dims = [_dimension(d) for d in ensemble.dimensions]
     matrix = np.asarray(ensemble.matrix, dtype=float).reshape(len(ensemble.matrix), len(dims))
     outcomes = _outcomes(ensemble, jobs)

@@ -105,9 +105,7 @@ def _with_subsystem_value(sub: ResolvedSubsystem, rest: list[str], value: float,
     if rest[:1] == ["parts"] and len(rest) == 3 and rest[2] == "mass_kg" and rest[1] in sub.template.parts:
         part = sub.template.parts[rest[1]]
         scale = value / part.mass_kg
-        inertia = part.inertia.model_copy(
-            update={k: v * scale for k, v in part.inertia.model_dump().items()}
-        )
+        inertia = part.inertia.model_copy(update={k: v * scale for k, v in part.inertia.model_dump().items()})
         parts = {**sub.template.parts, rest[1]: part.model_copy(update={"mass_kg": value, "inertia": inertia})}
         return dataclasses.replace(sub, template=sub.template.model_copy(update={"parts": parts}))
     raise KeyError(f"{path}: no such parameter or part mass")

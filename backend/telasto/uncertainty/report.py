@@ -99,14 +99,22 @@ def ensemble_report(
     return {
         **header,
         "parameters": [
-            {"name": d.name, "nominal": d.nominal, "low": d.span.low, "high": d.span.high,
-             "distribution": d.span.distribution}
+            {
+                "name": d.name,
+                "nominal": d.nominal,
+                "low": d.span.low,
+                "high": d.span.high,
+                "distribution": d.span.distribution,
+            }
             for d in dimensions
-        ],  # fmt: skip
+        ],
         "speeds": [speed_entry(s, outcomes, names, inputs, include_unsteady) for s in speeds],
         "samples_detail": [
-            {"index": o.index, "values": {d.name: float(matrix[o.index, j]) for j, d in enumerate(dimensions)},
-             **{k: v for k, v in asdict(o).items() if k != "index"}}
+            {
+                "index": o.index,
+                "values": {d.name: float(matrix[o.index, j]) for j, d in enumerate(dimensions)},
+                **{k: v for k, v in asdict(o).items() if k != "index"},
+            }
             for o in outcomes
-        ],  # fmt: skip
+        ],
     }

@@ -21,9 +21,7 @@ class Influence:
     share: float
 
 
-def rank_influences(
-    names: Sequence[str], inputs: np.ndarray, output: Sequence[float] | np.ndarray
-) -> list[Influence]:
+def rank_influences(names: Sequence[str], inputs: np.ndarray, output: Sequence[float] | np.ndarray) -> list[Influence]:
     """Inputs (n_samples, n_inputs) against the output (n_samples,), strongest first; NaN outputs dropped.
 
     A constant input or output correlates 0 (nothing to rank).

@@ -50,8 +50,9 @@ TOP_DRIVERS = 5
 FITTED_TENSION = "fitted track_tension_n"
 
 
-def held_by_variant(source: DatabaseSource, base: ResolvedAssembly, variant: ResolvedAssembly,
-                    dims: Sequence[Dimension]) -> list[str]:  # fmt: skip
+def held_by_variant(
+    source: DatabaseSource, base: ResolvedAssembly, variant: ResolvedAssembly, dims: Sequence[Dimension]
+) -> list[str]:
     """Sampled values the variant keeps at its own number: it changed them, or it has no such value."""
     own = {dim.name: dim.nominal for dim in ranged_values(source, variant)}
     return [dim.name for dim in dims if dim.name not in own or own[dim.name] != dim.nominal]
@@ -82,11 +83,19 @@ def queue_study_ensembles(
             held.append(TENSION_PATH)
         stage = "running" if not calibrated else "calibrating" if name == BASELINE else "waiting"
         ensemble = Ensemble(
-            project_id=study.project_id, assembly=assembly, revision=revision,
+            project_id=study.project_id,
+            assembly=assembly,
+            revision=revision,
             request=_request(study, spec, (assembly, revision), resolved, held),
-            dimensions=[_dim_dict(d) for d in dims], matrix=matrix.tolist(), stage=stage, runs=[],
-            created_by=user, created_at=utcnow(), study_id=study.id, variant=name,
-        )  # fmt: skip
+            dimensions=[_dim_dict(d) for d in dims],
+            matrix=matrix.tolist(),
+            stage=stage,
+            runs=[],
+            created_by=user,
+            created_at=utcnow(),
+            study_id=study.id,
+            variant=name,
+        )
         session.add(ensemble)
         session.commit()
         ensemble.runs = _first_runs(session, ensemble, queue)
@@ -95,21 +104,31 @@ def queue_study_ensembles(
     return ensembles
 
 
-def _request(study: Study, spec: UncertaintySpec, name: tuple[str, int], resolved: ResolvedAssembly,
-             held: list[str]) -> dict[str, Any]:  # fmt: skip
+def _request(
+    study: Study, spec: UncertaintySpec, name: tuple[str, int], resolved: ResolvedAssembly, held: list[str]
+) -> dict[str, Any]:
     settings = study.settings
     warm = None
     if spec.warm_start is not None:  # the variant's own nominal rig gives the steady state (same topology)
-        warm = {**spec.warm_start.model_dump(mode="json"),
-                "from_rig": rig_from_resolved(resolved).model_dump(mode="json")}  # fmt: skip
+        warm = {
+            **spec.warm_start.model_dump(mode="json"),
+            "from_rig": rig_from_resolved(resolved).model_dump(mode="json"),
+        }
     return {
-        "assembly": name[0], "revision": name[1], "speeds_kmh": list(study.speeds_kmh),
+        "assembly": name[0],
+        "revision": name[1],
+        "speeds_kmh": list(study.speeds_kmh),
         "warm_start": warm,
-        "samples": spec.samples, "seed": spec.seed, "include_unsteady": False,
+        "samples": spec.samples,
+        "seed": spec.seed,
+        "include_unsteady": False,
         "calibrate_to": None if spec.calibrate_to is None else spec.calibrate_to.model_dump(mode="json"),
-        "end_time_s": settings["end_time_s"], "window_s": settings["window_s"],
-        "priority": settings.get("priority", 0), "solver": settings.get("solver"), "held": held,
-    }  # fmt: skip
+        "end_time_s": settings["end_time_s"],
+        "window_s": settings["window_s"],
+        "priority": settings.get("priority", 0),
+        "solver": settings.get("solver"),
+        "held": held,
+    }
 
 
 def _first_runs(session: Session, ensemble: Ensemble, queue: Any) -> list[dict[str, Any]]:
@@ -121,16 +140,21 @@ def _first_runs(session: Session, ensemble: Ensemble, queue: Any) -> list[dict[s
     for index, rig in enumerate(sample_rigs(session, ensemble)):
         x0 = rig.tensioner.target_tension_n
         if target is not None:
-            runs += [_queue_run(session, ensemble, rig, index, target["speed_kmh"], x, "calibration", user, queue)
-                     for x in (x0, x0 * SECOND_TENSION_FACTOR)]  # fmt: skip
+            runs += [
+                _queue_run(session, ensemble, rig, index, target["speed_kmh"], x, "calibration", user, queue)
+                for x in (x0, x0 * SECOND_TENSION_FACTOR)
+            ]
         else:
-            runs += [_queue_run(session, ensemble, rig, index, speed, x0, "run", user, queue)
-                     for speed in ensemble.request["speeds_kmh"]]  # fmt: skip
+            runs += [
+                _queue_run(session, ensemble, rig, index, speed, x0, "run", user, queue)
+                for speed in ensemble.request["speeds_kmh"]
+            ]
     return runs
 
 
 def _sets_own_tension(source: DatabaseSource, base: ResolvedAssembly, variant: ResolvedAssembly) -> bool:
     """True when the variant's static track tension differs from the baseline's (or it has none)."""
+
     def tension(resolved: ResolvedAssembly) -> float | None:
         return next((d.nominal for d in ranged_values(source, resolved) if d.name == TENSION_PATH), None)
 
@@ -156,8 +180,10 @@ def advance_study(session: Session, study: Study, user: str, queue: Any = None) 
         for index, rig in enumerate(sample_rigs(session, ensemble)):
             tension = rig.tensioner.target_tension_n if TENSION_PATH in held else fits[index]
             if tension is not None:
-                runs += [_queue_run(session, ensemble, rig, index, speed, tension, "run", ensemble.created_by, queue)
-                         for speed in ensemble.request["speeds_kmh"]]  # fmt: skip
+                runs += [
+                    _queue_run(session, ensemble, rig, index, speed, tension, "run", ensemble.created_by, queue)
+                    for speed in ensemble.request["speeds_kmh"]
+                ]
         ensemble.runs = runs
         session.commit()
 
@@ -174,11 +200,16 @@ def _per_sample(ensemble: Ensemble, jobs: dict[int, Job], speed: float, key: str
     return values
 
 
-def _change_entry(name: str, speed: float, base: np.ndarray, var: np.ndarray,
-                  dims: Sequence[str], matrix: np.ndarray) -> dict[str, Any]:  # fmt: skip
+def _change_entry(
+    name: str, speed: float, base: np.ndarray, var: np.ndarray, dims: Sequence[str], matrix: np.ndarray
+) -> dict[str, Any]:
     both = np.isfinite(base) & np.isfinite(var)
-    entry: dict[str, Any] = {"variant": name, "speed_kmh": speed, "n_pairs": int(both.sum()),
-                             "n_left_out": int(both.size - both.sum())}  # fmt: skip
+    entry: dict[str, Any] = {
+        "variant": name,
+        "speed_kmh": speed,
+        "n_pairs": int(both.sum()),
+        "n_left_out": int(both.size - both.sum()),
+    }
     if not both.any():
         return {**entry, "verdict": None, "reason": "no pair of finished, steady runs yet"}
     change = paired_change(base, var)
@@ -186,14 +217,17 @@ def _change_entry(name: str, speed: float, base: np.ndarray, var: np.ndarray,
     drivers = rank_influences(dims, matrix[both], (var - base)[both])[:TOP_DRIVERS]
     return {
         **entry,
-        "median_change_w": change.change.median, "p05_change_w": change.change.p05,
+        "median_change_w": change.change.median,
+        "p05_change_w": change.change.p05,
         "p95_change_w": change.change.p95,
         "median_change_pct": None if relative is None else 100 * relative.median,
         "p05_change_pct": None if relative is None else 100 * relative.p05,
         "p95_change_pct": None if relative is None else 100 * relative.p95,
-        "p_cheaper": change.p_cheaper, "p_dearer": change.p_dearer, "verdict": change.verdict,
+        "p_cheaper": change.p_cheaper,
+        "p_dearer": change.p_dearer,
+        "verdict": change.verdict,
         "drivers": [{"parameter": d.name, "rank_correlation": round(d.rank_correlation, 4)} for d in drivers],
-    }  # fmt: skip
+    }
 
 
 def _baseline_band(ensemble: Ensemble, jobs: dict[int, Job], speed: float) -> dict[str, Any]:
@@ -227,14 +261,19 @@ def robust_comparison(session: Session, study: Study) -> dict[str, Any]:
             changes.append(_change_entry(str(name), speed, base_p, var_p, names, matrix))
     pending = sum(1 for job in jobs.values() if job.state not in FINAL_STATES)
     return {
-        "study_id": study.id, "samples": base.request["samples"], "seed": base.request["seed"],
-        "calibrate_to": calibrate_to, "stages": {str(name): e.stage for name, e in ensembles.items()},
+        "study_id": study.id,
+        "samples": base.request["samples"],
+        "seed": base.request["seed"],
+        "calibrate_to": calibrate_to,
+        "stages": {str(name): e.stage for name, e in ensembles.items()},
         "fitted_tension_n": None if calibrate_to is None else _finite_list(fitted_tensions(base)),
         "rank_by": "power at equal track speed (energy per distance), median paired change",
-        "complete": pending == 0, "pending_jobs": pending,
+        "complete": pending == 0,
+        "pending_jobs": pending,
         "baseline_band": [_baseline_band(base, jobs, speed) for speed in study.speeds_kmh],
-        "changes": changes, "ranking": _ranking(changes),
-    }  # fmt: skip
+        "changes": changes,
+        "ranking": _ranking(changes),
+    }
 
 
 def fitted_tensions(base: Ensemble) -> np.ndarray:
@@ -257,5 +296,6 @@ def _ranking(changes: Sequence[dict[str, Any]]) -> list[dict[str, Any]]:
         if entry.get("median_change_pct") is not None:
             by_variant.setdefault(entry["variant"], []).append(entry["median_change_pct"])
     ranked = sorted(by_variant.items(), key=lambda item: float(np.mean(item[1])))
-    return [{"variant": name, "mean_median_power_change_pct": float(np.mean(v)), "speeds": len(v)}
-            for name, v in ranked]  # fmt: skip
+    return [
+        {"variant": name, "mean_median_power_change_pct": float(np.mean(v)), "speeds": len(v)} for name, v in ranked
+    ]

@@ -32,11 +32,21 @@ class PanelHost(Protocol):
 
     def open_job(self, job_id: str) -> None: ...
 
+
 # The key values of the brief come first in the value list; the rest follow alphabetically.
 KEY_FIRST = (
-    "teeth", "pitch_radius_mm", "r_wheel_radius_mm", "f_wheel_radius_mm", "supportwheel_radius_mm",
-    "armwheel_radius_mm", "track_tension_n", "rails_track", "hpl_r_wheel", "hpl_f_wheel", "hps_rail_front",
-)  # fmt: skip
+    "teeth",
+    "pitch_radius_mm",
+    "r_wheel_radius_mm",
+    "f_wheel_radius_mm",
+    "supportwheel_radius_mm",
+    "armwheel_radius_mm",
+    "track_tension_n",
+    "rails_track",
+    "hpl_r_wheel",
+    "hpl_f_wheel",
+    "hps_rail_front",
+)
 
 
 @dataclass
@@ -112,9 +122,7 @@ class DesignPanel:
         name = item["spec"]["name"]
         spec = self._pending.get("subsystems", name) or item["spec"]
         template_item = self._templates.get(spec.get("based_on", ""), {})
-        template = self._pending.get("templates", template_item.get("name", "")) or template_item.get(
-            "spec", {}
-        )
+        template = self._pending.get("templates", template_item.get("name", "")) or template_item.get("spec", {})
         return spec, template
 
     def _pick_subsystem(self) -> None:
@@ -219,11 +227,7 @@ class DesignPanel:
         refs = dict(spec.get("subsystems") or {})
         changed = False
         for role, ref in refs.items():
-            if (
-                isinstance(ref, dict)
-                and ref.get("revision")
-                and latest.get(ref["name"], 0) > int(ref["revision"])
-            ):
+            if isinstance(ref, dict) and ref.get("revision") and latest.get(ref["name"], 0) > int(ref["revision"]):
                 refs[role] = {**ref, "revision": latest[ref["name"]]}
                 changed = True
         if changed:

@@ -34,22 +34,26 @@ def _mesh(vertices: FloatArray, faces: list[tuple[int, int, int]] | IntArray) ->
     return Mesh(np.asarray(vertices, dtype=np.float32), np.asarray(faces, dtype=np.int32))
 
 
-def box_mesh(
-    size_x: float, size_y: float, size_z: float, center: tuple[float, float, float] = (0, 0, 0)
-) -> Mesh:
+def box_mesh(size_x: float, size_y: float, size_z: float, center: tuple[float, float, float] = (0, 0, 0)) -> Mesh:
     """An axis-aligned box of the given sizes around ``center``."""
     half = np.array([size_x, size_y, size_z]) / 2.0
     corners = np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)], dtype=float)
     vertices = corners * half + np.asarray(center, dtype=float)
     # Corner index = 4*ix + 2*iy + iz; two triangles per face, wound counter-clockwise seen from outside.
     faces = [
-        (0, 1, 3), (0, 3, 2),  # x-
-        (4, 6, 7), (4, 7, 5),  # x+
-        (0, 4, 5), (0, 5, 1),  # y-
-        (2, 3, 7), (2, 7, 6),  # y+
-        (0, 2, 6), (0, 6, 4),  # z-
-        (1, 5, 7), (1, 7, 3),  # z+
-    ]  # fmt: skip
+        (0, 1, 3),
+        (0, 3, 2),  # x-
+        (4, 6, 7),
+        (4, 7, 5),  # x+
+        (0, 4, 5),
+        (0, 5, 1),  # y-
+        (2, 3, 7),
+        (2, 7, 6),  # y+
+        (0, 2, 6),
+        (0, 6, 4),  # z-
+        (1, 5, 7),
+        (1, 7, 3),  # z+
+    ]
     return _mesh(vertices, faces)
 
 
@@ -70,9 +74,7 @@ def prism_y_mesh(profile_xz: FloatArray, width: float) -> Mesh:
     """
     n = len(profile_xz)
     centre = profile_xz.mean(axis=0)
-    ring = [
-        np.column_stack([profile_xz[:, 0], np.full(n, y), profile_xz[:, 1]]) for y in (-width / 2, width / 2)
-    ]
+    ring = [np.column_stack([profile_xz[:, 0], np.full(n, y), profile_xz[:, 1]]) for y in (-width / 2, width / 2)]
     caps = np.array([[centre[0], -width / 2, centre[1]], [centre[0], width / 2, centre[1]]])
     vertices = np.concatenate([ring[0], ring[1], caps])
     near_cap, far_cap = 2 * n, 2 * n + 1
@@ -103,9 +105,7 @@ def wheel_mesh(radius: float, width: float = WHEEL_WIDTH_M) -> Mesh:
     return prism_y_mesh(circle_profile(radius), width)
 
 
-def sprocket_mesh(
-    pitch_radius: float, teeth: int, knob_radius: float, width: float = SPROCKET_WIDTH_M
-) -> Mesh:
+def sprocket_mesh(pitch_radius: float, teeth: int, knob_radius: float, width: float = SPROCKET_WIDTH_M) -> Mesh:
     return prism_y_mesh(sprocket_profile(pitch_radius, teeth, knob_radius), width)
 
 

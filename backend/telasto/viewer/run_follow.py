@@ -31,11 +31,14 @@ def _speed(job: dict[str, Any]) -> Any:
 def previous_run(jobs: list[dict[str, Any]], job: dict[str, Any]) -> dict[str, Any] | None:
     """The latest succeeded run of the same assembly at the same speed on an earlier revision."""
     earlier = [
-        other for other in jobs
-        if other.get("assembly") == job.get("assembly") and other.get("state") == "succeeded"
-        and _speed(other) == _speed(job) and (other.get("revision") or 0) < (job.get("revision") or 0)
+        other
+        for other in jobs
+        if other.get("assembly") == job.get("assembly")
+        and other.get("state") == "succeeded"
+        and _speed(other) == _speed(job)
+        and (other.get("revision") or 0) < (job.get("revision") or 0)
         and other.get("summary")
-    ]  # fmt: skip
+    ]
     return max(earlier, key=lambda other: (other["revision"], other["id"]), default=None)
 
 
@@ -56,8 +59,10 @@ def comparison_line(job: dict[str, Any], previous: dict[str, Any] | None) -> str
         return f"{line} · no earlier revision's run at this speed to compare with{link}"
     old_torque, old_power = _figures(previous)
     change = f" ({100 * (torque - old_torque) / old_torque:+.1f} % torque)" if old_torque else ""
-    return (f"{line} · r{previous['revision']} (run {previous['id']}): {old_torque:.2f} N·m, {old_power:.0f} W"
-            f"{change}{link}")  # fmt: skip
+    return (
+        f"{line} · r{previous['revision']} (run {previous['id']}): {old_torque:.2f} N·m, {old_power:.0f} W"
+        f"{change}{link}"
+    )
 
 
 def follow(

@@ -51,18 +51,28 @@ class RunPanel:
             self._summary = gui.add_markdown(plots.summary_markdown({}, (6.0, 9.0)))
             self._torque = gui.add_uplot(
                 _placeholder(),
-                (viser.uplot.Series(label="time"),
-                 viser.uplot.Series(label="window mean", stroke="#e0712c", width=1.5),
-                 viser.uplot.Series(label="torque (N·m)", stroke="#2f6fde", width=1.5)),
-                title="Sprocket torque", scales={"x": {"time": False}}, axes=_axes("N·m"), aspect=1.6,
-            )  # fmt: skip
+                (
+                    viser.uplot.Series(label="time"),
+                    viser.uplot.Series(label="window mean", stroke="#e0712c", width=1.5),
+                    viser.uplot.Series(label="torque (N·m)", stroke="#2f6fde", width=1.5),
+                ),
+                title="Sprocket torque",
+                scales={"x": {"time": False}},
+                axes=_axes("N·m"),
+                aspect=1.6,
+            )
             self._speed_plot = gui.add_uplot(
                 _placeholder(),
-                (viser.uplot.Series(label="time"),
-                 viser.uplot.Series(label="sprocket (km/h)", stroke="#2f6fde", width=1.5),
-                 viser.uplot.Series(label="track (km/h)", stroke="#2aa876", width=1.5)),
-                title="Speed", scales={"x": {"time": False}}, axes=_axes("km/h"), aspect=1.6,
-            )  # fmt: skip
+                (
+                    viser.uplot.Series(label="time"),
+                    viser.uplot.Series(label="sprocket (km/h)", stroke="#2f6fde", width=1.5),
+                    viser.uplot.Series(label="track (km/h)", stroke="#2aa876", width=1.5),
+                ),
+                title="Speed",
+                scales={"x": {"time": False}},
+                axes=_axes("km/h"),
+                aspect=1.6,
+            )
         self._play.on_click(lambda _: self._toggle_play())
         self._time.on_update(lambda _: self._scrubbed())
         self._speed.on_update(lambda _: self._set_speed())

@@ -102,30 +102,45 @@ class AssemblyScene:
         for side, y in zip(("left", "right"), geometry.lateral_positions(2, rig.track.width_m), strict=True):
             self._sprocket_discs.append(
                 self._scene.add_mesh_simple(
-                    f"{SPROCKET_NODE}/{side}", mesh.vertices, mesh.faces, color=STEEL,
-                    position=geometry.to_3d(sprocket.center, y), flat_shading=True,
-                    cast_shadow=False, receive_shadow=False,
+                    f"{SPROCKET_NODE}/{side}",
+                    mesh.vertices,
+                    mesh.faces,
+                    color=STEEL,
+                    position=geometry.to_3d(sprocket.center, y),
+                    flat_shading=True,
+                    cast_shadow=False,
+                    receive_shadow=False,
                 )
-            )  # fmt: skip
+            )
             self._keep(self._sprocket_discs[-1])
         axle = geometry.wheel_mesh(0.018, rig.track.width_m)
         self._keep(
             self._scene.add_mesh_simple(
-                f"{SPROCKET_NODE}/axle", axle.vertices, axle.faces, color=STEEL,
-                position=geometry.to_3d(sprocket.center), cast_shadow=False, receive_shadow=False,
+                f"{SPROCKET_NODE}/axle",
+                axle.vertices,
+                axle.faces,
+                color=STEEL,
+                position=geometry.to_3d(sprocket.center),
+                cast_shadow=False,
+                receive_shadow=False,
             )
-        )  # fmt: skip
+        )
 
     def _add_wheels(self, rig: Type1Rig) -> None:
         for part in geometry.wheel_parts(rig):
             mesh = geometry.wheel_mesh(part.radius)
             self._keep(
                 self._scene.add_mesh_simple(
-                    f"{SUSPENSION_NODE}/{part.name}", mesh.vertices, mesh.faces, color=WHEEL_GREY,
-                    position=part.center, flat_shading=True,  # shared rim vertices would shade as a ball
-                    cast_shadow=False, receive_shadow=False,
+                    f"{SUSPENSION_NODE}/{part.name}",
+                    mesh.vertices,
+                    mesh.faces,
+                    color=WHEEL_GREY,
+                    position=part.center,
+                    flat_shading=True,  # shared rim vertices would shade as a ball
+                    cast_shadow=False,
+                    receive_shadow=False,
                 )
-            )  # fmt: skip
+            )
 
     def _add_rails(self, rig: Type1Rig) -> None:
         path = geometry.rail_path(rig)
@@ -134,39 +149,50 @@ class AssemblyScene:
             mesh = geometry.swept_bar_mesh(path, width, height, y)
             self._keep(
                 self._scene.add_mesh_simple(
-                    f"{SUSPENSION_NODE}/slide_rails/{side}", mesh.vertices, mesh.faces, color=RAIL_WHITE,
-                    cast_shadow=False, receive_shadow=False,
+                    f"{SUSPENSION_NODE}/slide_rails/{side}",
+                    mesh.vertices,
+                    mesh.faces,
+                    color=RAIL_WHITE,
+                    cast_shadow=False,
+                    receive_shadow=False,
                 )
-            )  # fmt: skip
+            )
 
     def _add_arms(self, arms: list[ArmLink]) -> None:
         if not arms:
             return
         points = np.array([[link.start, link.end] for link in arms], dtype=np.float32)
-        self._keep(
-            self._scene.add_line_segments(f"{SUSPENSION_NODE}/arms", points, ARM_BLUE, thickness=0.016)
-        )
+        self._keep(self._scene.add_line_segments(f"{SUSPENSION_NODE}/arms", points, ARM_BLUE, thickness=0.016))
 
     def _add_ground(self, rig: Type1Rig) -> None:
-        lowest = (
-            min(w.center[1] - w.radius_m for w in rig.wheels) - rig.track.thickness_m - rig.track.lug_height_m
-        )
+        lowest = min(w.center[1] - w.radius_m for w in rig.wheels) - rig.track.thickness_m - rig.track.lug_height_m
         xs = [w.center[0] for w in rig.wheels] + [rig.sprocket.center[0]]
         self._keep(
             self._scene.add_grid(
-                "/ground", width=3.0, height=1.6, cell_size=0.1, section_size=0.5, shadow_opacity=0.0,
+                "/ground",
+                width=3.0,
+                height=1.6,
+                cell_size=0.1,
+                section_size=0.5,
+                shadow_opacity=0.0,
                 position=((min(xs) + max(xs)) / 2.0, 0.0, lowest - 0.15),
             )
-        )  # fmt: skip
+        )
 
     def _add_track(self, rig: Type1Rig, poses: np.ndarray) -> None:
         mesh = geometry.segment_mesh(rig, lugs_down=geometry.lugs_face_down(poses))
         self._track = self._scene.add_batched_meshes_simple(
-            TRACK_NODE, mesh.vertices, mesh.faces,
+            TRACK_NODE,
+            mesh.vertices,
+            mesh.faces,
             batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]),
             batched_positions=geometry.segment_positions(poses),
-            batched_colors=RUBBER, lod="off", flat_shading=True, visible=self._track_visible,
-            cast_shadow=False, receive_shadow=False,
-        )  # fmt: skip
+            batched_colors=RUBBER,
+            lod="off",
+            flat_shading=True,
+            visible=self._track_visible,
+            cast_shadow=False,
+            receive_shadow=False,
+        )
         self._keep(self._track)
         self._segment_count = len(poses)

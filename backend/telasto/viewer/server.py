@@ -57,9 +57,11 @@ class ViewerHandle:
 def _connect(handle: ViewerHandle, client: viser.ClientHandle) -> None:
     """Build the new client's own session and show what its URL asked for."""
     client.gui.configure_theme(
-        control_width="medium", show_share_button=False, show_logo=False,
+        control_width="medium",
+        show_share_button=False,
+        show_logo=False,
         brand_color=BRAND_BLUE,
-    )  # fmt: skip
+    )
     client.scene.configure_default_lights(enabled=True, cast_shadow=False)  # no shadows: see scene.py
     client.camera.up_direction = (0.0, 0.0, 1.0)
     client.camera.position = CAMERA_POSITION

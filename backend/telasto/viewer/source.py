@@ -86,9 +86,7 @@ class ApiSource:
         data = self._get(f"/api/jobs/{job_id}/rig")
         return VehicleRig.model_validate(data) if "track_system" in data else Type1Rig.model_validate(data)
 
-    def item(
-        self, kind: str, name: str, revision: int | None = None, project: str | None = None
-    ) -> dict[str, Any]:
+    def item(self, kind: str, name: str, revision: int | None = None, project: str | None = None) -> dict[str, Any]:
         path = f"/api/{kind}/{name}" if revision is None else f"/api/{kind}/{name}/revisions/{revision}"
         return dict(self._get(path, project=project or self.project))
 
@@ -157,7 +155,5 @@ def _json_or_raise(response: httpx.Response) -> Any:
             detail = response.json().get("detail", response.text)
         except ValueError:
             detail = response.text
-        raise SourceError(
-            f"{response.request.method} {response.request.url.path}: {response.status_code} {detail}"
-        )
+        raise SourceError(f"{response.request.method} {response.request.url.path}: {response.status_code} {detail}")
     return response.json()

@@ -34,9 +34,7 @@ RUT = (190, 204, 224)
 def start_poses(rig: VehicleRig, wrap: TrackWrap) -> tuple[np.ndarray, dict[str, np.ndarray]]:
     """Segment poses (N, 3) and body poses at t = 0: the nominal geometry placed on the ground."""
     place = place_on_ground(rig, wrap)
-    bodies = {
-        name: np.array([*place.point(ref), place.pitch_rad]) for name, ref in vg.references(rig, wrap).items()
-    }
+    bodies = {name: np.array([*place.point(ref), place.pitch_rad]) for name, ref in vg.references(rig, wrap).items()}
     return place.poses(np.asarray(wrap.segment_poses, dtype=float)), bodies
 
 
@@ -44,8 +42,10 @@ def heightfield_strip(xs: FloatArray, top: FloatArray, bottom: float, y0: float,
     """A solid strip y0..y1 whose top follows ``top`` over ``xs`` (ascending), flat bottom; no end caps."""
     xs, top = np.asarray(xs, dtype=float), np.asarray(top, dtype=float)
     n = len(xs)
-    rows = [np.column_stack([xs, np.full(n, y), z]) for y, z in
-            ((y0, top), (y1, top), (y0, np.full(n, bottom)), (y1, np.full(n, bottom)))]  # fmt: skip
+    rows = [
+        np.column_stack([xs, np.full(n, y), z])
+        for y, z in ((y0, top), (y1, top), (y0, np.full(n, bottom)), (y1, np.full(n, bottom)))
+    ]
     vertices = np.concatenate(rows)
     faces = []
     for i in range(n - 1):

@@ -80,8 +80,10 @@ def _spoked_wheel(radius: float, width: float, ys: list[float]) -> tuple[Part, P
     """Wheels at the lateral positions ``ys`` and a spoke across each, so that the rotation reads."""
     wheels = [_shifted(geometry.wheel_mesh(radius, width), y) for y in ys]
     spoke = 0.18 * radius
-    spokes = [vg.bar_mesh(np.array([-0.85 * radius, y, 0.0]), np.array([0.85 * radius, y, 0.0]), width * 1.1, spoke)
-              for y in ys]  # fmt: skip
+    spokes = [
+        vg.bar_mesh(np.array([-0.85 * radius, y, 0.0]), np.array([0.85 * radius, y, 0.0]), width * 1.1, spoke)
+        for y in ys
+    ]
     return Part("wheels", geometry.merge_meshes(wheels), vg.WHEEL_GREY), Part(
         "spokes", geometry.merge_meshes(spokes), vg.SPOKE
     )

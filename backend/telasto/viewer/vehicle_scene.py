@@ -131,20 +131,36 @@ class VehicleScene:
         frame = self._keep(self._scene.add_frame(drawing.path, show_axes=False))
         self._frames.append((drawing, frame))
         for part in drawing.parts:
-            self._keep(self._scene.add_mesh_simple(
-                f"{drawing.path}/{part.name}", part.mesh.vertices, part.mesh.faces, color=part.color,
-                opacity=part.opacity, flat_shading=True, side="double" if part.opacity else "front",
-                cast_shadow=False, receive_shadow=False,
-            ))  # fmt: skip
+            self._keep(
+                self._scene.add_mesh_simple(
+                    f"{drawing.path}/{part.name}",
+                    part.mesh.vertices,
+                    part.mesh.faces,
+                    color=part.color,
+                    opacity=part.opacity,
+                    flat_shading=True,
+                    side="double" if part.opacity else "front",
+                    cast_shadow=False,
+                    receive_shadow=False,
+                )
+            )
 
     def _add_ground(self, rig: VehicleRig, x_lo: float, x_hi: float) -> None:
         self._ground = self._keep(self._scene.add_frame(GROUND_NODE, show_axes=False))
         drawn = ground.road_parts(rig, x_lo, x_hi) if ground.is_road(rig) else ground.snow_parts(rig, x_lo, x_hi)
         for part in drawn:
-            self._keep(self._scene.add_mesh_simple(
-                f"{GROUND_NODE}/{part.name}", part.mesh.vertices, part.mesh.faces, color=part.color,
-                flat_shading=True, side="double", cast_shadow=False, receive_shadow=False,
-            ))  # fmt: skip
+            self._keep(
+                self._scene.add_mesh_simple(
+                    f"{GROUND_NODE}/{part.name}",
+                    part.mesh.vertices,
+                    part.mesh.faces,
+                    color=part.color,
+                    flat_shading=True,
+                    side="double",
+                    cast_shadow=False,
+                    receive_shadow=False,
+                )
+            )
         if not ground.is_road(rig):
             self._rut = ground.RutTracker.for_rig(rig, x_lo, x_hi)
             self._draw_rut()
@@ -154,18 +170,33 @@ class VehicleScene:
         xs, top = self._rut.profile()
         mesh = ground.rut_mesh(self._rig, xs, top)
         handle = self._scene.add_mesh_simple(
-            f"{GROUND_NODE}/rut", mesh.vertices, mesh.faces, color=ground.RUT, flat_shading=True, side="double",
-            cast_shadow=False, receive_shadow=False,
-        )  # fmt: skip
+            f"{GROUND_NODE}/rut",
+            mesh.vertices,
+            mesh.faces,
+            color=ground.RUT,
+            flat_shading=True,
+            side="double",
+            cast_shadow=False,
+            receive_shadow=False,
+        )
         self._handles = [h for h in self._handles if str(h.name) != f"{GROUND_NODE}/rut"] + [handle]
 
     def _add_track(self, rig: VehicleRig, poses: np.ndarray) -> None:
         ts = rig.track_system
         mesh = geometry.segment_mesh(ts, lugs_down=geometry.lugs_face_down(poses))
-        self._track = self._keep(self._scene.add_batched_meshes_simple(
-            TRACK_NODE, mesh.vertices, mesh.faces,
-            batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]), batched_positions=geometry.segment_positions(poses),
-            batched_colors=RUBBER, lod="off", flat_shading=True, visible=self.track_visible,
-            cast_shadow=False, receive_shadow=False,
-        ))  # fmt: skip
+        self._track = self._keep(
+            self._scene.add_batched_meshes_simple(
+                TRACK_NODE,
+                mesh.vertices,
+                mesh.faces,
+                batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]),
+                batched_positions=geometry.segment_positions(poses),
+                batched_colors=RUBBER,
+                lod="off",
+                flat_shading=True,
+                visible=self.track_visible,
+                cast_shadow=False,
+                receive_shadow=False,
+            )
+        )
         self.segment_count = len(poses)

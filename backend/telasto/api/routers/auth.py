@@ -64,16 +64,22 @@ def login(body: LoginRequest, request: Request, engine: EngineDep) -> Response:
         try:
             principal, secret = log_in(session, credentials, client_address(request))
         except LoginThrottledError as exc:
-            raise DomainError(429, str(exc), loc=["body"], type="throttled",
-                              headers={"Retry-After": str(exc.retry_after_s)}) from exc  # fmt: skip
+            raise DomainError(
+                429, str(exc), loc=["body"], type="throttled", headers={"Retry-After": str(exc.retry_after_s)}
+            ) from exc
         except LoginRefusedError as exc:
             raise DomainError(401, "unknown user, wrong password or invalid token", loc=["body"]) from exc
         me = _me(session, principal, team_mode=True)
     response = Response(me.model_dump_json(), media_type="application/json")
     response.set_cookie(
-        SESSION_COOKIE, secret, max_age=SESSION_MAX_AGE_S, httponly=True, samesite="strict",
-        secure=request.url.scheme == "https", path="/",
-    )  # fmt: skip
+        SESSION_COOKIE,
+        secret,
+        max_age=SESSION_MAX_AGE_S,
+        httponly=True,
+        samesite="strict",
+        secure=request.url.scheme == "https",
+        path="/",
+    )
     return response
 
 
@@ -111,8 +117,14 @@ def _me(session: Session, principal: Principal, team_mode: bool) -> MePublic:
 
 
 def _token_public(token: ApiToken, user: str) -> TokenPublic:
-    return TokenPublic(id=token.id, label=token.label, user=user, created_at=token.created_at,
-                       revoked_at=token.revoked_at, scope=token.scope)  # fmt: skip
+    return TokenPublic(
+        id=token.id,
+        label=token.label,
+        user=user,
+        created_at=token.created_at,
+        revoked_at=token.revoked_at,
+        scope=token.scope,
+    )
 
 
 def _own_user_id(principal: Principal) -> int:

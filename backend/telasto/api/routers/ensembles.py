@@ -23,12 +23,14 @@ router = APIRouter(tags=["ensembles"])
 
 
 def _public(report: dict[str, Any]) -> EnsemblePublic:
-    return EnsemblePublic(id=int(report["id"]), stage=str(report["stage"]), complete=bool(report["complete"]),
-                          report=report)  # fmt: skip
+    return EnsemblePublic(
+        id=int(report["id"]), stage=str(report["stage"]), complete=bool(report["complete"]), report=report
+    )
 
 
-@router.post("/api/ensembles", status_code=202, response_model=EnsemblePublic, dependencies=[SubmissionRate],
-             responses=SUBMIT)  # fmt: skip
+@router.post(
+    "/api/ensembles", status_code=202, response_model=EnsemblePublic, dependencies=[SubmissionRate], responses=SUBMIT
+)
 def create_ensemble(
     body: EnsembleCreate, session: SessionDep, user: CurrentUser, settings: SettingsDep, queue: QueueDep
 ) -> EnsemblePublic:

@@ -49,13 +49,18 @@ STREAM_OUTAGE_S = 60.0  # a stream waits this long for the database to come back
 FINAL_STATES = ("succeeded", "failed", "diverged", "cancelled")
 CANCEL = errors(403, 404, 409)
 DOWNLOAD = errors(404, 409)  # 409 until the job has finished
-SSE_EVENT = {"type": "object", "description": "one event: id (seq), event (kind), data (JSON text)", "properties": {
-    "id": {"type": "string"}, "event": {"type": "string"}, "data": {"type": "string"}}}  # fmt: skip
+SSE_EVENT = {
+    "type": "object",
+    "description": "one event: id (seq), event (kind), data (JSON text)",
+    "properties": {"id": {"type": "string"}, "event": {"type": "string"}, "data": {"type": "string"}},
+}
 EVENTS: dict[int | str, dict[str, Any]] = {
-    200: {"description": "server-sent events (docs/CONTRACTS.md)",
-          "content": {"text/event-stream": {"schema": SSE_EVENT}}},
+    200: {
+        "description": "server-sent events (docs/CONTRACTS.md)",
+        "content": {"text/event-stream": {"schema": SSE_EVENT}},
+    },
     **ITEM,
-}  # fmt: skip
+}
 
 
 def _queue(request: Request) -> JobQueue:
@@ -143,8 +148,9 @@ def poses_parquet(job_id: IdPath, request: Request, session: SessionDep) -> Resp
     return _download(request, session, job_id, "parquet", "poses")
 
 
-@router.get("/{job_id}/rig", responses=ITEM,
-            summary="The resolved rig the job runs (a Type1Rig, or a VehicleRig for type 2/3)")  # fmt: skip
+@router.get(
+    "/{job_id}/rig", responses=ITEM, summary="The resolved rig the job runs (a Type1Rig, or a VehicleRig for type 2/3)"
+)
 def job_rig(job_id: IdPath, session: SessionDep) -> dict[str, Any]:
     """As stored with the job at submission (SI, side view): what the 3D view draws a run with."""
     return dict(interface.get(session, job_id).rig)

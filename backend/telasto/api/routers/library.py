@@ -75,9 +75,7 @@ def _add_collection_routes(router: APIRouter, kind: str) -> None:
         return SpecPage(items=[public(row) for row in page.items], total=page.total)
 
     @router.post("", status_code=201, response_model=SpecPublic, responses=WRITE)
-    def create_item(
-        session: SessionDep, user: CurrentUser, spec: Annotated[dict[str, Any], Body()]
-    ) -> SpecPublic:
+    def create_item(session: SessionDep, user: CurrentUser, spec: Annotated[dict[str, Any], Body()]) -> SpecPublic:
         return public(service.create(session, kind, spec, user))
 
 
@@ -136,9 +134,7 @@ def add_import_route(router: APIRouter) -> None:
     """``POST /api/import``: one spec, a list or a bundle, as JSON or YAML text."""
 
     @router.post("/api/import", response_model=ImportResult, tags=["import"], responses=WRITE)
-    async def import_specs(
-        request: Request, session: SessionDep, user: CurrentUser, settings: SettingsDep
-    ) -> Any:
+    async def import_specs(request: Request, session: SessionDep, user: CurrentUser, settings: SettingsDep) -> Any:
         body = await _read_limited(request, settings.max_body_bytes)
         # parsed and validated in a thread within the document limits, then stored
         read = await read_document(lambda: exchange.read_specs(body, settings.document_limits), settings)
@@ -161,8 +157,9 @@ def assemblies_router() -> APIRouter:
     """The assemblies' design routes plus the resolved simulation rig of an assembly revision."""
     router = design_router("assemblies")
 
-    @router.get("/{name}/rig", response_model=Type1Rig, summary="The resolved type-1 rig (SI, side view)",
-                responses=ITEM)  # fmt: skip
+    @router.get(
+        "/{name}/rig", response_model=Type1Rig, summary="The resolved type-1 rig (SI, side view)", responses=ITEM
+    )
     def assembly_rig(session: SessionDep, name: str, revision: RevisionQuery = None) -> Type1Rig:
         return service.load_rig(session, name, revision)
 

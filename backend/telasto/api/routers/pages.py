@@ -54,18 +54,20 @@ PARENT = {"run": "runs", "study": "studies", "ensemble": "runs"}  # a detail pag
 SAFE_SEGMENT = re.compile(r"^[A-Za-z0-9][A-Za-z0-9_.\-]{0,119}$")
 CURRENT = ' aria-current="page"'
 NAV = (
-    ("library", "/"), ("runs", "/runs"), ("compare", "/compare"), ("studies", "/studies"),
-    ("validation", "/validation"), ("terra", "/terra"),
-)  # fmt: skip
+    ("library", "/"),
+    ("runs", "/runs"),
+    ("compare", "/compare"),
+    ("studies", "/studies"),
+    ("validation", "/validation"),
+    ("terra", "/terra"),
+)
 
 
 def render_page(page: str, **values: str) -> str:
     """The page body ``templates/<page>.html`` inside ``templates/layout.html``; values are plain text."""
     title = PAGES[page][0]
     current = PARENT.get(page, page)
-    nav = "".join(
-        f'<a href="{href}"{CURRENT if key == current else ""}>{PAGES[key][1]}</a>' for key, href in NAV
-    )
+    nav = "".join(f'<a href="{href}"{CURRENT if key == current else ""}>{PAGES[key][1]}</a>' for key, href in NAV)
     body = Template((TEMPLATE_DIR / f"{page}.html").read_text(encoding="utf-8")).safe_substitute(values)
     layout = Template((TEMPLATE_DIR / "layout.html").read_text(encoding="utf-8"))
     return layout.safe_substitute(title=title, nav=nav, content=body, page=page, version=__version__)
@@ -122,8 +124,9 @@ def ensemble_page(ensemble_id: str, principal: PagePrincipal, engine: EngineDep)
 
 def not_found_page(message: str, back_href: str, back_label: str) -> HTMLResponse:
     """A 404 in the workbench's own layout, with a way back (values are escaped)."""
-    body = render_page("notfound", message=html.escape(message), back_href=html.escape(back_href),
-                       back_label=html.escape(back_label))  # fmt: skip
+    body = render_page(
+        "notfound", message=html.escape(message), back_href=html.escape(back_href), back_label=html.escape(back_label)
+    )
     return HTMLResponse(body, status_code=404)
 
 
@@ -193,8 +196,9 @@ async def viewer_http(path: str, request: Request, principal: PagePrincipal, eng
     except httpx.HTTPError:
         return HTMLResponse(_viewer_down_page(), status_code=503)
     headers = {"Cache-Control": "no-cache"}
-    return Response(upstream.content, upstream.status_code, headers=headers,
-                    media_type=upstream.headers.get("content-type"))  # fmt: skip
+    return Response(
+        upstream.content, upstream.status_code, headers=headers, media_type=upstream.headers.get("content-type")
+    )
 
 
 def _selection_path(path: str, request: Request) -> str:
@@ -253,9 +257,13 @@ async def viewer_socket(websocket: WebSocket, path: str) -> None:
     upstream_url = f"ws://{host}:{port}/{path}" + (f"?project={project}" if project else "")
     try:
         upstream = await websockets.connect(
-            upstream_url, subprotocols=[protocol] if protocol else None,  # type: ignore[list-item]
-            max_size=None, compression=None, open_timeout=10, additional_headers=_credential_headers(websocket),
-        )  # fmt: skip
+            upstream_url,
+            subprotocols=[protocol] if protocol else None,  # type: ignore[list-item]
+            max_size=None,
+            compression=None,
+            open_timeout=10,
+            additional_headers=_credential_headers(websocket),
+        )
     except (OSError, websockets.WebSocketException):
         await websocket.close(code=1011, reason="3D view server unavailable")
         return
@@ -298,9 +306,7 @@ async def _pump_both_ways(browser: WebSocket, upstream: Any) -> None:
         for task in tasks:
             task.cancel()
         for task in tasks:
-            with contextlib.suppress(
-                asyncio.CancelledError, WebSocketDisconnect, websockets.WebSocketException
-            ):
+            with contextlib.suppress(asyncio.CancelledError, WebSocketDisconnect, websockets.WebSocketException):
                 await task
         with contextlib.suppress(RuntimeError, WebSocketDisconnect):
             await browser.close()  # already closed when the browser left first

@@ -24,11 +24,16 @@ UserName = Annotated[str, Path(min_length=1, max_length=64)]
 
 def _public(project: Project, principal: Principal, members: list[tuple[str, str]] | None = None) -> ProjectPublic:
     role = "owner" if principal.everywhere else principal.roles.get(project.id)
-    return ProjectPublic.model_validate({
-        "name": project.name, "builtin": project.builtin, "role": role, "created_by": project.created_by,
-        "created_at": project.created_at,
-        "members": None if members is None else [{"user": u, "role": r} for u, r in members],
-    })  # fmt: skip
+    return ProjectPublic.model_validate(
+        {
+            "name": project.name,
+            "builtin": project.builtin,
+            "role": role,
+            "created_by": project.created_by,
+            "created_at": project.created_at,
+            "members": None if members is None else [{"user": u, "role": r} for u, r in members],
+        }
+    )
 
 
 @router.get("", response_model=ProjectList)

@@ -58,14 +58,21 @@ def get_queue(request: Request, settings: SettingsDep) -> JobQueue:
 
 QueueDep = Annotated[JobQueue, Depends(get_queue)]
 M = TypeVar("M", bound=BaseModel)
-COMPARISON: dict[int | str, dict[str, Any]] = {200: {"description": "the comparison table", "content": {
-    "text/csv": {"schema": {"type": "string"}}, "application/json": {"schema": {"type": "object"}}}}}  # fmt: skip
+COMPARISON: dict[int | str, dict[str, Any]] = {
+    200: {
+        "description": "the comparison table",
+        "content": {"text/csv": {"schema": {"type": "string"}}, "application/json": {"schema": {"type": "object"}}},
+    }
+}
 SPEC_BODY = {  # the OpenAPI description of a spec body: JSON, or the same as YAML text
-    "requestBody": {"required": True, "content": {
-        "application/json": {"schema": {"type": "object", "description": "a study spec (docs/studies.md)"}},
-        "application/yaml": {"schema": {"type": "string", "description": "the same as YAML text"}},
-    }},
-}  # fmt: skip
+    "requestBody": {
+        "required": True,
+        "content": {
+            "application/json": {"schema": {"type": "object", "description": "a study spec (docs/studies.md)"}},
+            "application/yaml": {"schema": {"type": "string", "description": "the same as YAML text"}},
+        },
+    },
+}
 
 
 async def _spec_body(request: Request, model: type[M], settings: Settings, confirm: bool = False) -> M:
@@ -87,8 +94,14 @@ async def _spec_body(request: Request, model: type[M], settings: Settings, confi
     return parsed.model_copy(update={"confirm": True}) if confirm else parsed
 
 
-@router.post("/api/studies", status_code=201, response_model=StudyPublic, openapi_extra=SPEC_BODY,
-             dependencies=[SubmissionRate], responses=SUBMIT)  # fmt: skip
+@router.post(
+    "/api/studies",
+    status_code=201,
+    response_model=StudyPublic,
+    openapi_extra=SPEC_BODY,
+    dependencies=[SubmissionRate],
+    responses=SUBMIT,
+)
 async def create_study(
     request: Request,
     session: SessionDep,
@@ -152,8 +165,14 @@ def cancel_study(study_id: IdPath, session: SessionDep, user: CurrentUser) -> An
     return views.study_view(session, study)
 
 
-@router.post("/api/studies/{study_id:int}/variants", status_code=202, response_model=StudyPublic,
-             openapi_extra=SPEC_BODY, dependencies=[SubmissionRate], responses=SUBMIT)  # fmt: skip
+@router.post(
+    "/api/studies/{study_id:int}/variants",
+    status_code=202,
+    response_model=StudyPublic,
+    openapi_extra=SPEC_BODY,
+    dependencies=[SubmissionRate],
+    responses=SUBMIT,
+)
 async def extend_study(
     study_id: IdPath,
     request: Request,
@@ -198,8 +217,13 @@ def csv_options(
     description: Annotated[str | None, Query(max_length=2000)] = None,
 ) -> dict[str, Any]:
     """The options of a ``text/csv`` measurement body, as query parameters."""
-    given = {"name": name, "sensor_side": sensor_side, "gear_ratio": gear_ratio, "efficiency": efficiency,
-             "description": description}  # fmt: skip
+    given = {
+        "name": name,
+        "sensor_side": sensor_side,
+        "gear_ratio": gear_ratio,
+        "efficiency": efficiency,
+        "description": description,
+    }
     return {key: value for key, value in given.items() if value is not None}
 
 

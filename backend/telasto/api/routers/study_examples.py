@@ -23,9 +23,15 @@ router = APIRouter(tags=["studies"])
 
 SUFFIXES = {".yaml": "application/yaml", ".yml": "application/yaml", ".json": "application/json"}
 MAX_EXAMPLE_BYTES = 1_000_000
-EXAMPLE_FILE: dict[int | str, dict[str, Any]] = {200: {"description": "the study file as shipped", "content": {
-    "application/yaml": {"schema": {"type": "object"}}, "application/json": {"schema": {"type": "object"}},
-}}}  # fmt: skip
+EXAMPLE_FILE: dict[int | str, dict[str, Any]] = {
+    200: {
+        "description": "the study file as shipped",
+        "content": {
+            "application/yaml": {"schema": {"type": "object"}},
+            "application/json": {"schema": {"type": "object"}},
+        },
+    }
+}
 
 
 def get_examples_dir() -> Path:

@@ -150,13 +150,23 @@ class RearSuspensionTemplate(TemplateBase):
     template: Literal["rear_suspension"]
     support_wheels: SupportWheels | None = Field(default=None, description="None: no support wheels")
     REQUIRED_HARDPOINTS = (
-        "hpl_f_wheel", "hpl_r_armwheel", "hpl_r_wheel", "hpl_tensioner", "hps_rails", "hps_rail_front",
+        "hpl_f_wheel",
+        "hpl_r_armwheel",
+        "hpl_r_wheel",
+        "hpl_tensioner",
+        "hps_rails",
+        "hps_rail_front",
         "hps_rail_rear",
-    )  # fmt: skip
+    )
     REQUIRED_PARAMETERS = (
-        *WHEEL_RADII, "rail_front_tip_radius_mm", "wheel_bearing_torque_nm",
-        "tensioner_stiffness_n_per_m", "tensioner_damping_ns_per_m", "tensioner_travel_mm", "track_tension_n",
-    )  # fmt: skip
+        *WHEEL_RADII,
+        "rail_front_tip_radius_mm",
+        "wheel_bearing_torque_nm",
+        "tensioner_stiffness_n_per_m",
+        "tensioner_damping_ns_per_m",
+        "tensioner_travel_mm",
+        "track_tension_n",
+    )
     REQUIRED_PARTS = ("f_wheel", "r_armwheel", "r_wheel")
 
     @model_validator(mode="after")
@@ -274,9 +284,16 @@ class FrontSuspensionTemplate(TemplateBase):
 class MotorTemplate(TemplateBase):
     template: Literal["motor"]
     REQUIRED_PARAMETERS = (
-        "p_gain_nm_per_rad_s", "i_gain_nm_per_rad", "cutoff_frequency_hz", "max_power_w",
-        "max_engine_torque_nm", "max_brake_torque_nm", "rev_limiter_rad_s", "step_start_s", "step_end_s",
-    )  # fmt: skip
+        "p_gain_nm_per_rad_s",
+        "i_gain_nm_per_rad",
+        "cutoff_frequency_hz",
+        "max_power_w",
+        "max_engine_torque_nm",
+        "max_brake_torque_nm",
+        "rev_limiter_rad_s",
+        "step_start_s",
+        "step_end_s",
+    )
 
 
 class ChassisTemplate(TemplateBase):

@@ -65,8 +65,18 @@ class _RowMaker:
         self.idx = {name: model.mbs.GetNodeODE2Index(node) for name, node in model.nodes.items()}
         self.cms, self.slots = _cms(model), _Slots()
 
-    def __call__(self, bi: str, pi: Any, bj: str, pj: Any, c: float, slot: str, k: float = 0.0, l0: float = 0.0,
-                 sense: float = 0.0) -> list[float]:  # fmt: skip
+    def __call__(
+        self,
+        bi: str,
+        pi: Any,
+        bj: str,
+        pj: Any,
+        c: float,
+        slot: str,
+        k: float = 0.0,
+        l0: float = 0.0,
+        sense: float = 0.0,
+    ) -> list[float]:
         li, lj = np.asarray(pi, dtype=float) - self.cms[bi], np.asarray(pj, dtype=float) - self.cms[bj]
         return [self.idx[bi], li[0], li[1], self.idx[bj], lj[0], lj[1], c, self.slots(slot), k, l0, sense]
 
@@ -76,18 +86,51 @@ def _line_rows(rig: VehicleRig, row: _RowMaker) -> list[list[float]]:
     lines = []
     for f in rig.forces:
         damper = f.kind == "spring_damper"
-        lines.append(row(f.body_i, f.i_at, f.body_j, f.j_at, f.damping_ns_per_m, f.name if damper else "stops",
-                         f.stiffness_n_per_m, f.free_length_m, 0.0 if damper else 1.0))  # fmt: skip
+        lines.append(
+            row(
+                f.body_i,
+                f.i_at,
+                f.body_j,
+                f.j_at,
+                f.damping_ns_per_m,
+                f.name if damper else "stops",
+                f.stiffness_n_per_m,
+                f.free_length_m,
+                0.0 if damper else 1.0,
+            )
+        )
     for s in rig.stops:
-        lines.append(row(s.body_i, s.i_at, s.body_j, s.j_at, s.damping_ns_per_m, "stops", s.stiffness_n_per_m,
-                         s.free_length_m, 1.0 if s.sense == "tension" else -1.0))  # fmt: skip
+        lines.append(
+            row(
+                s.body_i,
+                s.i_at,
+                s.body_j,
+                s.j_at,
+                s.damping_ns_per_m,
+                "stops",
+                s.stiffness_n_per_m,
+                s.free_length_m,
+                1.0 if s.sense == "tension" else -1.0,
+            )
+        )
     fr = rig.front
     top = (fr.center[0], fr.center[1] + FRONT_STOP_LEVER_M)
     for travel, sense in ((fr.bump_travel_m, -1.0), (fr.rebound_travel_m, 1.0)):
         if travel is not None:
             length = FRONT_STOP_LEVER_M - travel if sense < 0 else FRONT_STOP_LEVER_M + travel
-            lines.append(row(CHASSIS, top, "front", fr.center, fr.stop_damping_ns_per_m, "stops",
-                             fr.stop_stiffness_n_per_m, length, sense))  # fmt: skip
+            lines.append(
+                row(
+                    CHASSIS,
+                    top,
+                    "front",
+                    fr.center,
+                    fr.stop_damping_ns_per_m,
+                    "stops",
+                    fr.stop_stiffness_n_per_m,
+                    length,
+                    sense,
+                )
+            )
     return lines
 
 
@@ -99,8 +142,9 @@ def build_rows(model: Any) -> AuditRows:
     bushings = []
     for j in rig.joints:
         light = min(effective_mass_kg(rig, j.body_i, j.at), effective_mass_kg(rig, j.body_j, j.at))
-        bushings.append(row(j.body_i, j.at, j.body_j, j.at, _bearing_damping(light), "linkage_bushings",
-                            JOINT_STIFFNESS_N_PER_M))  # fmt: skip
+        bushings.append(
+            row(j.body_i, j.at, j.body_j, j.at, _bearing_damping(light), "linkage_bushings", JOINT_STIFFNESS_N_PER_M)
+        )
     lines = _line_rows(rig, row)
     sliders = [_front_slider(rig, idx, cms, row.slots("front_damper")), *_tensioner_spring(model, idx, cms)]
     names = row.slots.names + list(LOAD_NAMES) + list(SNOW_NAMES if isinstance(rig.terrain, SoftSoil) else ROAD_NAMES)
@@ -120,8 +164,18 @@ def _front_slider(rig: VehicleRig, idx: dict[str, int], cms: dict[str, np.ndarra
     f = rig.front
     anchor = np.array(f.center) - np.array([0.0, f.preload_n / f.wheel_rate_n_per_m]) - cms[CHASSIS]
     c_x = _bearing_damping(f.mass_kg)
-    return [idx[CHASSIS], anchor[0], anchor[1], idx["front"], c_x, f.damping_ns_per_m, slot, 0.0,
-            BEARING_STIFFNESS_N_PER_M, f.wheel_rate_n_per_m]  # fmt: skip
+    return [
+        idx[CHASSIS],
+        anchor[0],
+        anchor[1],
+        idx["front"],
+        c_x,
+        f.damping_ns_per_m,
+        slot,
+        0.0,
+        BEARING_STIFFNESS_N_PER_M,
+        f.wheel_rate_n_per_m,
+    ]
 
 
 def _tensioner_spring(model: Any, idx: dict[str, int], cms: dict[str, np.ndarray]) -> list[list[float]]:
@@ -137,8 +191,20 @@ def _tensioner_spring(model: Any, idx: dict[str, int], cms: dict[str, np.ndarray
         center = np.array(model.wrap.idler_center)
         anchor = center + model.wrap.idler_preload_n / ts.tensioner.stiffness_n_per_m * e - cms[carrier[w.name]]
         phi = float(np.arctan2(e[1], e[0]))
-        out.append([idx[carrier[w.name]], anchor[0], anchor[1], idx[w.name], 0.0, 0.0, 0, phi,
-                    ts.tensioner.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M])  # fmt: skip
+        out.append(
+            [
+                idx[carrier[w.name]],
+                anchor[0],
+                anchor[1],
+                idx[w.name],
+                0.0,
+                0.0,
+                0,
+                phi,
+                ts.tensioner.stiffness_n_per_m,
+                BEARING_STIFFNESS_N_PER_M,
+            ]
+        )
     return out
 
 

@@ -55,9 +55,12 @@ def launch_inertia_kgm2(rig: VehicleRig) -> float:
     ts = rig.track_system
     r = ts.controller.effective_radius_m
     mass = (
-        rig.chassis.mass_kg + sum(b.mass_kg for b in rig.linkage) + sum(w.mass_kg for w in ts.wheels)
-        + ts.sprocket.mass_kg + rig.front.mass_kg
-    )  # fmt: skip
+        rig.chassis.mass_kg
+        + sum(b.mass_kg for b in rig.linkage)
+        + sum(w.mass_kg for w in ts.wheels)
+        + ts.sprocket.mass_kg
+        + rig.front.mass_kg
+    )
     belt = ts.track.n_segments * ts.track.segment_mass_kg
     wheels = sum(w.inertia_kgm2 * (r / w.radius_m) ** 2 for w in ts.wheels)
     return (mass + 2.0 * belt) * r * r + ts.sprocket.inertia_kgm2 + wheels
@@ -118,9 +121,7 @@ class VehicleDrive:
         return min(max(pi + self.feed_forward_nm, -p.max_brake_torque_nm), upper)
 
 
-def steady_state_check(
-    torque: list[float] | None, speed: list[float] | None, target_kmh: float
-) -> dict[str, Any]:
+def steady_state_check(torque: list[float] | None, speed: list[float] | None, target_kmh: float) -> dict[str, Any]:
     """Is the window steady? ``torque``/``speed``: the means of its three sub-windows (Nm, km/h).
 
     Thresholds (docs/vehicle.md): the torque drift (last minus first sub-window mean) and spread (max - min)

@@ -78,12 +78,25 @@ def snow_params(rig: VehicleRig, x0_m: float) -> np.ndarray:
     limit = float(grousers.bulldozing_length_limit_m(tr.lug_height_m, phi))
     bulldoze = bool(tr.lug_height_m > 0 and grousers.grousers_bulldoze(limit, tr.pitch_m))
     values = {
-        sk.P_N: s.n, sk.P_KC: s.kc, sk.P_KPHI: s.kphi, sk.P_C: s.cohesion_pa, sk.P_PHI: phi,
-        sk.P_K: s.shear_modulus_k_m, sk.P_GAMMA: snow.unit_weight_n_m3, sk.P_SURFACE: snow.surface_z_m,
-        sk.P_REBOUND: snow.rebound_m, sk.P_X0: x0_m, sk.P_CELL: RUT_CELL_M, sk.P_RJ: 0.5 * tr.thickness_m,
-        sk.P_HALF: 0.5 * tr.pitch_m, sk.P_WIDTH: tr.width_m, sk.P_AREA: tr.width_m * tr.pitch_m,
-        sk.P_LUG: tr.lug_height_m, sk.P_BULLDOZE: float(bulldoze), sk.P_SKI_MU: snow.ski_friction_coefficient,
-    }  # fmt: skip
+        sk.P_N: s.n,
+        sk.P_KC: s.kc,
+        sk.P_KPHI: s.kphi,
+        sk.P_C: s.cohesion_pa,
+        sk.P_PHI: phi,
+        sk.P_K: s.shear_modulus_k_m,
+        sk.P_GAMMA: snow.unit_weight_n_m3,
+        sk.P_SURFACE: snow.surface_z_m,
+        sk.P_REBOUND: snow.rebound_m,
+        sk.P_X0: x0_m,
+        sk.P_CELL: RUT_CELL_M,
+        sk.P_RJ: 0.5 * tr.thickness_m,
+        sk.P_HALF: 0.5 * tr.pitch_m,
+        sk.P_WIDTH: tr.width_m,
+        sk.P_AREA: tr.width_m * tr.pitch_m,
+        sk.P_LUG: tr.lug_height_m,
+        sk.P_BULLDOZE: float(bulldoze),
+        sk.P_SKI_MU: snow.ski_friction_coefficient,
+    }
     assert len(values) == sk.N_PARAMS
     return np.array([values[k] for k in range(sk.N_PARAMS)], dtype=float)
 
@@ -116,12 +129,12 @@ class SnowGround:
         self.j, self.contact = np.zeros(n), np.zeros(n, dtype=np.bool_)
         self.loads, self._state = np.zeros((n, 3)), np.zeros((n, sk.N_STATE))  # (X, Y, moment), sk.S_*
         self.element = element  # its ``seg_loads`` become ``self.loads`` at ``bind``
-        self._exudyn_loads = [] if element is not None else [
-            mbs.AddLoad(eii.LoadForceVector(markerNumber=m, loadVector=[0.0, 0.0, 0.0])) for m in bottoms
-        ]  # fmt: skip
-        self.front_load = mbs.AddLoad(
-            eii.LoadForceVector(markerNumber=front_marker, loadVector=[0.0, 0.0, 0.0])
+        self._exudyn_loads = (
+            []
+            if element is not None
+            else [mbs.AddLoad(eii.LoadForceVector(markerNumber=m, loadVector=[0.0, 0.0, 0.0])) for m in bottoms]
         )
+        self.front_load = mbs.AddLoad(eii.LoadForceVector(markerNumber=front_marker, loadVector=[0.0, 0.0, 0.0]))
         self._ski_now = (0.0, 0.0)
         self.ski_friction_n = 0.0  # the skis' running-surface friction, +x (part of the ski drag)
         self._last_t: float | None = None
@@ -163,7 +176,7 @@ class SnowGround:
         qt = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
         sk.segment_snow(
             q, qt, self._seg0, self._reference, self.par, self.rut, self.j, self.contact, dt, self.loads, self._state
-        )  # fmt: skip
+        )
         if self.element is None:
             for load, (fx, fz, _) in zip(self._exudyn_loads, self.loads, strict=True):
                 mbs.SetLoadParameter(load, "loadVector", [fx, fz, 0.0])

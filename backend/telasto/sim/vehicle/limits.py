@@ -75,6 +75,4 @@ def _compile(mbs: Any, sense: Sense) -> Any:
     ) -> Any:
         return one_sided_force_n(sense, stiffness, damping, deltaL, deltaL_t, esym)
 
-    return CreateSymbolicUserFunction(
-        mbs, force, "springForceUserFunction", itemTypeName="ObjectConnectorSpringDamper"
-    )
+    return CreateSymbolicUserFunction(mbs, force, "springForceUserFunction", itemTypeName="ObjectConnectorSpringDamper")

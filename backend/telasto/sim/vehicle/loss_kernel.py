@@ -29,9 +29,9 @@ SNOW_NORMAL, SNOW_SHEAR, SNOW_BULLDOZING = range(3)
 
 
 @njit(cache=True)
-def point_state(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, i: int, lx: float, ly: float) -> tuple[
-    float, float, float, float
-]:  # fmt: skip
+def point_state(
+    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, i: int, lx: float, ly: float
+) -> tuple[float, float, float, float]:
     """World (x, y, vx, vy) of the body point (lx, ly) of the node whose ODE2 coordinates start at ``i``;
     ``ref[i]``: that node's reference coordinates (``ref`` is indexed by ODE2 index)."""
     a = ref[i, 2] + q[i + 2]
@@ -107,8 +107,18 @@ def load_power(qt: np.ndarray, rows: np.ndarray, power: np.ndarray) -> None:
 
 
 @njit(cache=True)
-def segment_power(qt: np.ndarray, seg0: int, state: np.ndarray, r_j: float, i_a: int, i_push: int, i_shear: int,
-                  i_capped: int, slot0: int, power: np.ndarray) -> None:  # fmt: skip
+def segment_power(
+    qt: np.ndarray,
+    seg0: int,
+    state: np.ndarray,
+    r_j: float,
+    i_a: int,
+    i_push: int,
+    i_shear: int,
+    i_capped: int,
+    slot0: int,
+    power: np.ndarray,
+) -> None:
     """Power the snow takes from the segments through its held loads, split: the pressure (normal) force
     -N (v . n), n = (-sin a, cos a) the belt normal at the update's angle a (it passes through the node: no
     moment), and the shear force -S t with its moment -S r_j, S (v . t + omega r_j) (the belt's slip over
@@ -124,9 +134,20 @@ def segment_power(qt: np.ndarray, seg0: int, state: np.ndarray, r_j: float, i_a:
 
 
 @njit(cache=True)
-def vehicle_power(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, bushings: np.ndarray, lines: np.ndarray,
-                  sliders: np.ndarray, loads: np.ndarray, seg0: int, state: np.ndarray, r_j: float,
-                  snow_slot: int, power: np.ndarray) -> None:  # fmt: skip
+def vehicle_power(
+    q: np.ndarray,
+    qt: np.ndarray,
+    ref: np.ndarray,
+    bushings: np.ndarray,
+    lines: np.ndarray,
+    sliders: np.ndarray,
+    loads: np.ndarray,
+    seg0: int,
+    state: np.ndarray,
+    r_j: float,
+    snow_slot: int,
+    power: np.ndarray,
+) -> None:
     """All of the above in one call (the per-step cost is the calls'): ``power`` is overwritten; the snow's
     segment loads only with ``snow_slot`` >= 0 (``state``: ``snow_kernel`` columns S_A, S_PUSH, S_SHEAR,
     S_CAPPED = 0, 4, 5, 6)."""
@@ -140,8 +161,9 @@ def vehicle_power(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, bushings: np.n
 
 
 @njit(cache=True)
-def elastic_energy_j(q: np.ndarray, ref: np.ndarray, bushings: np.ndarray, lines: np.ndarray,
-                     sliders: np.ndarray) -> float:  # fmt: skip
+def elastic_energy_j(
+    q: np.ndarray, ref: np.ndarray, bushings: np.ndarray, lines: np.ndarray, sliders: np.ndarray
+) -> float:
     """Elastic energy (J) in the bushings (1/2 k d^2, ``R_K``), the spring-dampers (1/2 k (L - L0)^2), the
     engaged one-sided stops and the sliders' springs (their offset from the anchor, in the anchor's frame)."""
     zero = np.zeros_like(q)
@@ -177,8 +199,20 @@ def warm_up() -> None:
     elastic_energy_j(q, ref, np.zeros((0, N_ROW)), np.zeros((0, N_ROW)), np.zeros((0, N_SLIDER)))
     load_power(q, np.zeros((0, 5)), power)
     segment_power(q, 0, np.zeros((1, 7)), 0.01, 0, 4, 5, 6, 0, power)
-    vehicle_power(q, q, ref, np.zeros((0, N_ROW)), np.zeros((0, N_ROW)), np.zeros((0, N_SLIDER)), np.zeros((0, 5)),
-                  0, np.zeros((1, 7)), 0.01, 0, power)  # fmt: skip
+    vehicle_power(
+        q,
+        q,
+        ref,
+        np.zeros((0, N_ROW)),
+        np.zeros((0, N_ROW)),
+        np.zeros((0, N_SLIDER)),
+        np.zeros((0, 5)),
+        0,
+        np.zeros((1, 7)),
+        0.01,
+        0,
+        power,
+    )
 
 
 if __name__ == "__main__":

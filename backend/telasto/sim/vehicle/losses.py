@@ -37,8 +37,9 @@ from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 ROAD_EVERY = 4  # road powers are evaluated in numpy every 4 steps (~2.4 kHz) inside the window
 
 
-def vehicle_bearings(rig: VehicleRig, wrap: TrackWrap, frame: Any, wheel_markers: dict[str, Any],
-                     sprocket_marker: Any) -> tuple[BearingLoss, ...]:  # fmt: skip
+def vehicle_bearings(
+    rig: VehicleRig, wrap: TrackWrap, frame: Any, wheel_markers: dict[str, Any], sprocket_marker: Any
+) -> tuple[BearingLoss, ...]:
     """The wheels', the sprocket's and the tensioner's dampers and bearing friction as the element accounts
     them (the same values ``model._add_wheels`` / ``_add_sprocket`` give their connectors), anchored on the
     carrying body (``frame(body, point, direction=None)``: a rigid marker on it)."""
@@ -53,11 +54,30 @@ def vehicle_bearings(rig: VehicleRig, wrap: TrackWrap, frame: Any, wheel_markers
         if w.on_tensioner:  # along the rail: the tensioner's damper, in the frame of the anchor turned onto it
             e = np.asarray(rail_direction(ts), dtype=float)
             anchor = frame(carrier[w.name], center, e)
-            out.append(BearingLoss(w.name, wheel_markers[w.name], anchor, ts.tensioner.damping_ns_per_m, c,
-                                   friction_torque_nm=torque, friction_zone_rad_s=zone, kind="tensioner"))  # fmt: skip
+            out.append(
+                BearingLoss(
+                    w.name,
+                    wheel_markers[w.name],
+                    anchor,
+                    ts.tensioner.damping_ns_per_m,
+                    c,
+                    friction_torque_nm=torque,
+                    friction_zone_rad_s=zone,
+                    kind="tensioner",
+                )
+            )
         else:
-            out.append(BearingLoss(w.name, wheel_markers[w.name], frame(carrier[w.name], center), c, c,
-                                   friction_torque_nm=torque, friction_zone_rad_s=zone))  # fmt: skip
+            out.append(
+                BearingLoss(
+                    w.name,
+                    wheel_markers[w.name],
+                    frame(carrier[w.name], center),
+                    c,
+                    c,
+                    friction_torque_nm=torque,
+                    friction_zone_rad_s=zone,
+                )
+            )
     return tuple(out)
 
 
@@ -126,8 +146,20 @@ class VehicleAudit:
         road = self._own[self._road_slots()].copy() if self._road else None
         r = self.rows
         self._update_loads()
-        lk.vehicle_power(q, qt, self.ref, r.bushings, r.lines, r.sliders, r.loads, self._seg0, self._snow_state,
-                         self._r_j, self._snow_slot, self._own)  # fmt: skip
+        lk.vehicle_power(
+            q,
+            qt,
+            self.ref,
+            r.bushings,
+            r.lines,
+            r.sliders,
+            r.loads,
+            self._seg0,
+            self._snow_state,
+            self._r_j,
+            self._snow_slot,
+            self._own,
+        )
         if self._road:
             self._own[self._road_slots()] = road if (self._steps - 1) % ROAD_EVERY else self._road_power(q, qt)
 

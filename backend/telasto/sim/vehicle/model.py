@@ -104,9 +104,7 @@ class _Builder:
             )
         return self.point_markers[key]
 
-    def frame(
-        self, name: str, p: tuple[float, float] | np.ndarray, direction: np.ndarray | None = None
-    ) -> Any:
+    def frame(self, name: str, p: tuple[float, float] | np.ndarray, direction: np.ndarray | None = None) -> Any:
         """Rigid marker on body ``name`` at nominal ``p``, its local x along ``direction`` (body frame)."""
         ht = np.eye(4)
         if direction is not None:
@@ -119,9 +117,7 @@ class _Builder:
         c = _bearing_damping(mass_kg)
         k = JOINT_STIFFNESS_N_PER_M
         return self.mbs.AddObject(
-            eii.ObjectConnectorCartesianSpringDamper(
-                markerNumbers=[a, b], stiffness=[k, k, 0.0], damping=[c, c, 0.0]
-            )
+            eii.ObjectConnectorCartesianSpringDamper(markerNumbers=[a, b], stiffness=[k, k, 0.0], damping=[c, c, 0.0])
         )
 
 
@@ -210,11 +206,27 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     if element is not None:
         element.bind(mbs)
     model = VehicleModel(
-        system=system, mbs=mbs, rig=rig, settings=settings, wrap=wrap, placement=placement, law=law,
-        segment_nodes=segments[0], segment_reference=reference, nodes=b.nodes, point_markers=b.point_markers,
-        torque_loads=parts.torque_loads, straps=parts.straps, segment_bottom_markers=bottoms, general_contact=gc,
-        ground=ground_loads, notes=notes, keep_alive=keep_alive, stops=parts.stops, aero_load=parts.aero,
-    )  # fmt: skip
+        system=system,
+        mbs=mbs,
+        rig=rig,
+        settings=settings,
+        wrap=wrap,
+        placement=placement,
+        law=law,
+        segment_nodes=segments[0],
+        segment_reference=reference,
+        nodes=b.nodes,
+        point_markers=b.point_markers,
+        torque_loads=parts.torque_loads,
+        straps=parts.straps,
+        segment_bottom_markers=bottoms,
+        general_contact=gc,
+        ground=ground_loads,
+        notes=notes,
+        keep_alive=keep_alive,
+        stops=parts.stops,
+        aero_load=parts.aero,
+    )
     ground_loads.bind(model)
     return model
 
@@ -238,9 +250,7 @@ def _add_vehicle_parts(mbs: Any, rig: VehicleRig, wrap: TrackWrap, b: _Builder) 
     for body in [rig.chassis, *rig.linkage]:
         b.body(body.name, body.cm, body.mass_kg, body.inertia_kgm2, gravity)
     for joint in rig.joints:
-        light = min(
-            effective_mass_kg(rig, joint.body_i, joint.at), effective_mass_kg(rig, joint.body_j, joint.at)
-        )
+        light = min(effective_mass_kg(rig, joint.body_i, joint.at), effective_mass_kg(rig, joint.body_j, joint.at))
         b.bushing(b.point(joint.body_i, joint.at), b.point(joint.body_j, joint.at), light)
     one_sided = OneSidedSprings(mbs)
     straps = _add_link_forces(mbs, rig, b, one_sided)
@@ -330,9 +340,7 @@ def _add_sprocket(mbs: Any, rig: VehicleRig, b: _Builder) -> tuple[Any, Any]:
     marker = b.frame("sprocket", s.center)
     b.bushing(b.point(CHASSIS, s.center), marker, s.mass_kg)
     drive = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=marker, loadVector=[0.0, 0.0, 0.0]))
-    reaction = mbs.AddLoad(
-        eii.LoadTorqueVector(markerNumber=b.frame(CHASSIS, s.center), loadVector=[0.0, 0.0, 0.0])
-    )
+    reaction = mbs.AddLoad(eii.LoadTorqueVector(markerNumber=b.frame(CHASSIS, s.center), loadVector=[0.0, 0.0, 0.0]))
     return drive, reaction
 
 
@@ -352,8 +360,6 @@ def _add_front(mbs: Any, rig: VehicleRig, b: _Builder) -> Any:
         )
     )
     return marker
-
-
 
 
 def _add_stops(rig: VehicleRig, b: _Builder, one_sided: OneSidedSprings) -> dict[str, Any]:

@@ -171,9 +171,12 @@ class RoadGround:
         i, radius = self._front, self.rig.front.radius_m
         x, z = self._front_ref[0] + q[i], self._front_ref[1] + q[i + 1]
         fx, fz = self.front_law.force(
-            np.array([x]), np.array([z - radius]), np.array([qt[i] + qt[i + 2] * radius]), np.array([qt[i + 1]]),
+            np.array([x]),
+            np.array([z - radius]),
+            np.array([qt[i] + qt[i + 2] * radius]),
+            np.array([qt[i + 1]]),
             NUMPY_OPS,
-        )  # fmt: skip
+        )
         return float(fx[0]), float(fz[0])
 
 
@@ -211,9 +214,19 @@ def _wheel_function(mbs: Any, law: RoadLaw, rig: VehicleRig) -> Any:
     esym, radius = _esym(), rig.front.radius_m
 
     def force_torque(
-        mbs: Any, t: Any, itemNumber: Any, displacement: Any, rotation: Any, velocity: Any, angularVelocity: Any,
-        stiffness: Any, damping: Any, rotJ0: Any, rotJ1: Any, offset: Any,
-    ) -> list[Any]:  # fmt: skip
+        mbs: Any,
+        t: Any,
+        itemNumber: Any,
+        displacement: Any,
+        rotation: Any,
+        velocity: Any,
+        angularVelocity: Any,
+        stiffness: Any,
+        damping: Any,
+        rotJ0: Any,
+        rotJ1: Any,
+        offset: Any,
+    ) -> list[Any]:
         # contact point (0, -R) from the centre: velocity v + omega x r = (v_x + omega R, v_z)
         slip_x = velocity[0] + angularVelocity[2] * radius
         fx, fz = law.force(displacement[0], displacement[1] - radius, slip_x, velocity[1], esym)

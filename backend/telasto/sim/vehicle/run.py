@@ -37,9 +37,7 @@ def total_mass_kg(rig: VehicleRig) -> float:
     )
 
 
-def simulate_vehicle(
-    rig: VehicleRig, settings: SimSettings, on_progress: ProgressCallback | None = None
-) -> SimResult:
+def simulate_vehicle(rig: VehicleRig, settings: SimSettings, on_progress: ProgressCallback | None = None) -> SimResult:
     """Build and run the vehicle; bad input raises before the run, a blow-up is a ``diverged`` result."""
     started, cpu_started = time.perf_counter(), time.process_time()
     if isinstance(rig.terrain, SoftSoil):
@@ -141,38 +139,56 @@ def summarize_vehicle(
     torque, spread = window_stats(series, window, "sprocket_torque_nm")
     r_eff = rig.track_system.controller.effective_radius_m
     omega = series["track_speed_kmh"] / 3.6 / r_eff
-    power, _ = window_stats(
-        {"time_s": series["time_s"], "p": series["sprocket_torque_nm"] * omega}, window, "p"
-    )
+    power, _ = window_stats({"time_s": series["time_s"], "p": series["sprocket_torque_nm"] * omega}, window, "p")
     track, vehicle = mean("track_speed_kmh"), mean("vehicle_speed_kmh")
     slip = _slip(rig, vehicle, track)
     resistance = None if torque is None else torque / r_eff - rig.towing_force_n
     settled = series["time_s"] <= SETTLE_S
     weight = total_mass_kg(rig) * rig.track_system.gravity_m_s2
     return {
-        "status": status, "mean_torque_nm": torque, "torque_spread_nm": spread, "mean_speed_kmh": vehicle,
-        "track_speed_kmh": track, "power_w": power, "sim_time_s": float(rec.last_time_s), "wall_time_s": wall,
-        "steps": rec.steps, "diverged_at_s": rec.diverged_at_s, "cause": cause,
+        "status": status,
+        "mean_torque_nm": torque,
+        "torque_spread_nm": spread,
+        "mean_speed_kmh": vehicle,
+        "track_speed_kmh": track,
+        "power_w": power,
+        "sim_time_s": float(rec.last_time_s),
+        "wall_time_s": wall,
+        "steps": rec.steps,
+        "diverged_at_s": rec.diverged_at_s,
+        "cause": cause,
         "wall_per_sim_s": wall / rec.last_time_s if rec.last_time_s > 0 else None,
-        "step_s": s.step_s, "notes": list(model.notes), "kind": rig.kind,
-        "slip": slip, "flat_slip": _flat_slip(vehicle, mean("belt_slip_speed_m_s")),
-        "motion_resistance_n": resistance, "towing_force_n": rig.towing_force_n,
+        "step_s": s.step_s,
+        "notes": list(model.notes),
+        "kind": rig.kind,
+        "slip": slip,
+        "flat_slip": _flat_slip(vehicle, mean("belt_slip_speed_m_s")),
+        "motion_resistance_n": resistance,
+        "towing_force_n": rig.towing_force_n,
         "drawbar_pull_n": _drawbar(
             mean("ground_thrust_n"), mean("ground_resistance_n"), mean("front_resistance_n"), mean("belly_drag_n")
         ),
-        "ground_thrust_n": mean("ground_thrust_n"), "ground_resistance_n": mean("ground_resistance_n"),
-        "pitch_deg": mean("pitch_deg"), "front_travel_mm": mean("front_travel_mm"),
-        "f_spring_compression_mm": mean("f_spring_mm"), "r_spring_compression_mm": mean("r_spring_mm"),
-        "ground_normal_n": mean("ground_normal_n"), "max_sinkage_mm": mean("max_sinkage_mm"),
-        "front_normal_n": mean("front_normal_n"), "front_resistance_n": mean("front_resistance_n"),
+        "ground_thrust_n": mean("ground_thrust_n"),
+        "ground_resistance_n": mean("ground_resistance_n"),
+        "pitch_deg": mean("pitch_deg"),
+        "front_travel_mm": mean("front_travel_mm"),
+        "f_spring_compression_mm": mean("f_spring_mm"),
+        "r_spring_compression_mm": mean("r_spring_mm"),
+        "ground_normal_n": mean("ground_normal_n"),
+        "max_sinkage_mm": mean("max_sinkage_mm"),
+        "front_normal_n": mean("front_normal_n"),
+        "front_resistance_n": mean("front_resistance_n"),
         "contact_length_mm": mean("contact_length_mm"),
-        "belly_drag_n": mean("belly_drag_n"), "belly_normal_n": mean("belly_normal_n"),
+        "belly_drag_n": mean("belly_drag_n"),
+        "belly_normal_n": mean("belly_normal_n"),
         "belly_contact_mm": mean("belly_contact_mm"),
         "max_rear_bump_stop_n": _window_max(series, window, "rear_bump_stop_n"),
         "max_front_stop_n": _window_max(series, window, "front_stop_n"),
-        "weight_n": weight, "start_pitch_deg": float(np.degrees(model.placement.pitch_rad)),
+        "weight_n": weight,
+        "start_pitch_deg": float(np.degrees(model.placement.pitch_rad)),
         "static_ground_normal_n": _static_normal(series, settled),
-        "aero_drag_n": mean("aero_drag_n"), "ski_friction_n": mean("ski_friction_n"),
+        "aero_drag_n": mean("aero_drag_n"),
+        "ski_friction_n": mean("ski_friction_n"),
         "torque_subwindow_means_nm": subwindow_means(series, window, "sprocket_torque_nm"),
         "window_s": [float(window[0]), float(window[1])],
         **steady_state_check(
@@ -180,7 +196,7 @@ def summarize_vehicle(
             subwindow_means(series, window, "vehicle_speed_kmh"),
             s.max_speed_kmh(),
         ),
-    }  # fmt: skip
+    }
 
 
 def _slip(rig: VehicleRig, vehicle_kmh: float | None, track_kmh: float | None) -> float | None:
@@ -204,9 +220,7 @@ def _flat_slip(vehicle_kmh: float | None, slip_speed_m_s: float | None) -> float
     return slip_speed_m_s / belt if abs(belt) > 0.1 else None
 
 
-def _drawbar(
-    thrust: float | None, track: float | None, front: float | None, belly: float | None
-) -> float | None:
+def _drawbar(thrust: float | None, track: float | None, front: float | None, belly: float | None) -> float | None:
     """Net forward ground force on the vehicle (thesis eq. 14 for the whole vehicle): F - R_t - R_front - R_be."""
     if thrust is None or track is None or front is None or belly is None:
         return None

@@ -35,8 +35,26 @@ for _formula in (
     register_jitable(_formula)  # callable from compiled code; the Python function is unchanged
 
 # layout of the parameter vector (one float array; see ``snow_params``)
-(P_N, P_KC, P_KPHI, P_C, P_PHI, P_K, P_GAMMA, P_SURFACE, P_REBOUND, P_X0, P_CELL, P_RJ, P_HALF, P_WIDTH,
- P_AREA, P_LUG, P_BULLDOZE, P_SKI_MU) = range(18)  # fmt: skip
+(
+    P_N,
+    P_KC,
+    P_KPHI,
+    P_C,
+    P_PHI,
+    P_K,
+    P_GAMMA,
+    P_SURFACE,
+    P_REBOUND,
+    P_X0,
+    P_CELL,
+    P_RJ,
+    P_HALF,
+    P_WIDTH,
+    P_AREA,
+    P_LUG,
+    P_BULLDOZE,
+    P_SKI_MU,
+) = range(18)
 N_PARAMS = 18
 # per-segment state of the last update (what the outputs and the loss budget read): angle, outer point x,
 # depth, slip speed, the normal (pressure) force and the shear force (N), 1 where the grouser cap holds it
@@ -164,8 +182,9 @@ def segment_snow(
     for m in range(ref.shape[0]):
         if contact[m]:
             a = state[m, S_A]
-            remember(par, rut, state[m, S_BX], par[P_SURFACE] - state[m, S_DEPTH], math.cos(a), math.sin(a),
-                     par[P_HALF])  # fmt: skip
+            remember(
+                par, rut, state[m, S_BX], par[P_SURFACE] - state[m, S_DEPTH], math.cos(a), math.sin(a), par[P_HALF]
+            )
 
 
 def warm_up() -> None:
@@ -173,9 +192,18 @@ def warm_up() -> None:
     par = np.zeros(N_PARAMS)
     par[P_N], par[P_CELL], par[P_REBOUND], par[P_K] = 1.0, 0.005, 0.005, 0.003
     segment_snow(
-        np.zeros(3), np.zeros(3), 0, np.zeros((1, 3)), par, np.zeros(2), np.zeros(1), np.zeros(1, dtype=np.bool_),
-        0.0, np.zeros((1, 3)), np.zeros((1, N_STATE)),
-    )  # fmt: skip
+        np.zeros(3),
+        np.zeros(3),
+        0,
+        np.zeros((1, 3)),
+        par,
+        np.zeros(2),
+        np.zeros(1),
+        np.zeros(1, dtype=np.bool_),
+        0.0,
+        np.zeros((1, 3)),
+        np.zeros((1, N_STATE)),
+    )
     memory_pressure(par, np.zeros(2), np.zeros(1), np.zeros(1), 1.0)
     remember_all(par, np.zeros(2), np.zeros((1, 2)), np.array([[1.0, 0.0]]), 0.0)
     ski_forces(par, 1.0, 1.0, 1.0, 0.0, 0.0)

@@ -121,14 +121,20 @@ def _create_projects() -> None:
     """The built-in and the default project, with fixed ids (the models and services name them)."""
     projects = sa.table(
         "projects",
-        sa.column("id", sa.Integer()), sa.column("name", sa.String()), sa.column("builtin", sa.Boolean()),
-        sa.column("created_by", sa.String()), sa.column("created_at", TZ),
-    )  # fmt: skip
+        sa.column("id", sa.Integer()),
+        sa.column("name", sa.String()),
+        sa.column("builtin", sa.Boolean()),
+        sa.column("created_by", sa.String()),
+        sa.column("created_at", TZ),
+    )
     now = datetime.now(UTC)
-    op.bulk_insert(projects, [
-        {"id": BUILTIN_ID, "name": "builtin", "builtin": True, "created_by": SEED_USER, "created_at": now},
-        {"id": DEFAULT_ID, "name": "default", "builtin": False, "created_by": SEED_USER, "created_at": now},
-    ])  # fmt: skip
+    op.bulk_insert(
+        projects,
+        [
+            {"id": BUILTIN_ID, "name": "builtin", "builtin": True, "created_by": SEED_USER, "created_at": now},
+            {"id": DEFAULT_ID, "name": "default", "builtin": False, "created_by": SEED_USER, "created_at": now},
+        ],
+    )
     if op.get_bind().dialect.name == "postgresql":  # explicit ids leave the serial behind: move it on
         op.execute("SELECT setval(pg_get_serial_sequence('projects', 'id'), 2)")
 
