@@ -30,7 +30,7 @@ WORKDIR /data
 
 # Compile the track and snow kernels once, as the user who runs them: the first job of a new container does not
 # pay numba's compile time (tens of seconds).
-RUN python -m telasto.sim.track_kernel && python -m telasto.sim.vehicle.snow_kernel
+RUN python -m telasto.sim.track_kernel && python -m telasto.sim.sample_kernel && python -m telasto.sim.vehicle.snow_kernel
 
 EXPOSE 8000
 CMD ["telasto", "serve", "--host", "0.0.0.0", "--port", "8000"]

@@ -14,6 +14,7 @@ $(BIN)/python:
 install: $(BIN)/python
 	$(BIN)/pip install -q -e '.[test]'
 	$(BIN)/python -m telasto.sim.track_kernel  # compile the track and snow kernels into numba's cache once
+	$(BIN)/python -m telasto.sim.sample_kernel
 	$(BIN)/python -m telasto.sim.vehicle.snow_kernel
 	$(BIN)/python -m telasto.sim.vehicle.loss_kernel
 

@@ -15,9 +15,12 @@ gradient of (k_l u^2 + k_s v^2 + k_b phi^2) / 2 and the loss is all in the dampe
 
 Branch memory (``memory`` (2, n_joints, 3 + 3 n_branches): row 0 the state at the last accepted step, row 1
 the state at the latest call; per joint u, v, phi, then the stresses by direction) and ``clock`` = [time of
-row 0, time of row 1, started]: a call at a later time than row 1 first accepts row 1 (Velocity Verlet calls
-once per step, at its end: each step is accepted; RK44's stages follow the stage states), a call at the same
-time recomputes row 1 from row 0. The first call takes the current deformation as relaxed (sigma = 0).
+row 0, time of row 1, started, then the step factors' cache]: a call at a later time than row 1 first accepts
+row 1 (Velocity Verlet calls once per step, at its end: each step is accepted; RK44's stages follow the stage
+states), a call at the same time recomputes row 1 from row 0. The first call takes the current deformation as
+relaxed (sigma = 0). The cache (``CLOCK_STATE`` on: the step dt its factors are for, then ``FACTOR_ROWS`` rows
+of n_branches) spares a call the exponentials of a step it has seen: Velocity Verlet's step is the same in
+99.9 % of its calls; a new dt recomputes them with the same formulas, so a result does not depend on it.
 
 Numba caches ``track_kernel.track_forces`` by its own file only: after editing this file, touch
 ``track_kernel.py`` (or clear its ``__pycache__``) or a run keeps the previously compiled joints.
@@ -33,6 +36,11 @@ from numba import njit
 from telasto.sim.kernel_base import S_ON, S_POWER, log_dense
 
 P_JOINT_ALONG, P_JOINT_ACROSS, P_BENDING = range(3)  # the loss budget's slots (track_element.FIXED_SLOTS)
+CLOCK_STATE = 3  # clock[:3]: the times and the started flag (a warm start stores these); then the cache
+# the cache's rows (each n_branches long): exp(-dt/tau), g, q (``_branch_force``), 1/dt (first column), and the
+# branch stiffnesses times g along, across and in bending (the products the update needs, rounded as before)
+F_DECAY, F_G, F_Q, F_INV_DT, F_KG = 0, 1, 2, 3, 4
+FACTOR_ROWS = 7
 
 
 @njit(cache=True)
@@ -55,7 +63,7 @@ def _branch_force(
     x: float,
     first: bool,
     branches: np.ndarray,
-    step: np.ndarray,
+    clock: np.ndarray,
     power: np.ndarray,
     want_power: bool,
 ) -> float:
@@ -64,29 +72,33 @@ def _branch_force(
     the accepted state (exact for the deformation linear in the step, closed form; the audit multiplies it by
     the step).
 
-    ``step`` rows per branch: exp(-dt/tau), g = tau (1 - exp(-dt/tau)) / dt, q = tau (1 - exp(-2 dt/tau)) / (2 dt)
-    (for dt = 0: 1, 1, 1); ``step[3, 0]`` = 1 / dt (0 for dt = 0). With the rate r = dx / dt and the stress a
-    constant rate tends to, c r, the mean of sigma(s)^2 / c is c r^2 + 2 (sigma0 - c r) r g + (sigma0 - c r)^2 q / c."""
+    The step's factors per branch (``clock``'s cache, ``_step_factors``): exp(-dt/tau), g = tau (1 - exp(-dt/tau))
+    / dt, q = tau (1 - exp(-2 dt/tau)) / (2 dt) (for dt = 0: 1, 1, 1) and 1 / dt (0 for dt = 0). With the rate
+    r = dx / dt and the stress a constant rate tends to, c r, the mean of sigma(s)^2 / c is
+    c r^2 + 2 (sigma0 - c r) r g + (sigma0 - c r)^2 q / c."""
     nb = branches.shape[1]
     if first:
         memory[0, m, j] = x
         memory[1, m, j] = x
         return 0.0
     dx = x - memory[0, m, j]  # (no array views here: each would cost a reference count per call)
-    rate = dx * step[3, 0]
+    f = CLOCK_STATE + 1  # the cache's first factor
+    inv_dt = clock[f + F_INV_DT * nb]
+    rate = dx * inv_dt
     memory[1, m, j] = x
     total, loss = 0.0, 0.0
     base = 3 + j * nb
-    if step[3, 0] > 0.0:
+    if inv_dt > 0.0:
         for i in range(nb):
             sigma0 = memory[0, m, base + i]
-            sigma = step[0, i] * sigma0 + branches[1 + j, i] * step[1, i] * dx
+            sigma = clock[f + F_DECAY * nb + i] * sigma0 + clock[f + (F_KG + j) * nb + i] * dx
             memory[1, m, base + i] = sigma
             total += sigma
             if want_power:
                 c = branches[4 + j, i]
                 a = sigma0 - c * rate
-                loss += c * rate * rate + 2.0 * a * rate * step[1, i] + a * a * step[2, i] * branches[7 + j, i]
+                g, q = clock[f + F_G * nb + i], clock[f + F_Q * nb + i]
+                loss += c * rate * rate + 2.0 * a * rate * g + a * a * q * branches[7 + j, i]
     else:
         for i in range(nb):
             sigma = memory[0, m, base + i] + branches[1 + j, i] * dx  # no time to relax: the branch springs
@@ -98,19 +110,26 @@ def _branch_force(
 
 
 @njit(cache=True)
-def _step_factors(branches: np.ndarray, dt: float) -> np.ndarray:
-    """The per-branch factors of ``_branch_force`` for the step dt (s)."""
+def _step_factors(branches: np.ndarray, dt: float, clock: np.ndarray) -> None:
+    """The per-branch factors of ``_branch_force`` for the step dt (s) into ``clock``'s cache, unless they are
+    those of dt already."""
+    if clock[CLOCK_STATE] == dt:
+        return
     nb = branches.shape[1]
-    step = np.ones((4, max(nb, 1)))
-    step[3, 0] = 0.0
+    f = CLOCK_STATE + 1
+    clock[f : f + FACTOR_ROWS * nb] = 1.0
+    clock[f + F_INV_DT * nb] = 0.0
     if dt > 0.0:
-        step[3, 0] = 1.0 / dt
+        clock[f + F_INV_DT * nb] = 1.0 / dt
         for i in range(nb):
             x = dt / branches[0, i]
-            step[0, i] = math.exp(-x)
-            step[1, i] = -math.expm1(-x) / x
-            step[2, i] = -math.expm1(-2.0 * x) / (2.0 * x)
-    return step
+            clock[f + F_DECAY * nb + i] = math.exp(-x)
+            clock[f + F_G * nb + i] = -math.expm1(-x) / x
+            clock[f + F_Q * nb + i] = -math.expm1(-2.0 * x) / (2.0 * x)
+    for j in range(3):
+        for i in range(nb):
+            clock[f + (F_KG + j) * nb + i] = branches[1 + j, i] * clock[f + F_G * nb + i]
+    clock[CLOCK_STATE] = dt
 
 
 @njit(cache=True, inline="always")  # no call and no reference counts of its arrays
@@ -142,8 +161,8 @@ def chain_forces(
     k_l, c_l, k_s, c_s, k_b, c_b = params[0], params[1], params[2], params[3], params[4], params[5]
     nb = branches.shape[1]
     first = _advance_clock(clock, memory, t) if nb > 0 else False
-    dt = t - clock[0]
-    step = _step_factors(branches, dt)
+    if nb > 0:
+        _step_factors(branches, t - clock[0], clock)
     want = log[2][S_POWER] != 0
     n = seg.shape[0]
     for m in range(n):
@@ -166,9 +185,9 @@ def chain_forces(
         power[P_BENDING] += c_b * dphi * dphi
         b_l = b_s = b_b = 0.0  # the branches' stresses (x + 0.0 is x: the sums below round as before)
         if nb > 0:
-            b_l = _branch_force(memory, m, 0, u, first, branches, step, power, want)
-            b_s = _branch_force(memory, m, 1, v, first, branches, step, power, want)
-            b_b = _branch_force(memory, m, 2, phi, first, branches, step, power, want)
+            b_l = _branch_force(memory, m, 0, u, first, branches, clock, power, want)
+            b_s = _branch_force(memory, m, 1, v, first, branches, clock, power, want)
+            b_b = _branch_force(memory, m, 2, phi, first, branches, clock, power, want)
         f_l, f_s, moment = k_l * u + c_l * du + b_l, k_s * v + c_s * dv + b_s, k_b * phi + c_b * dphi + b_b
         if log[2][S_ON] != 0:
             _log_joint(log, s, a, b, rx, ry, fx, fy, ex, ey, u, v, c_l * du + b_l, c_s * dv + b_s, c_b * dphi + b_b)
@@ -211,5 +230,8 @@ def _log_joint(
 
 
 def new_memory(n_joints: int, n_branches: int) -> tuple[np.ndarray, np.ndarray]:
-    """Zeroed (memory, clock) arrays of ``chain_forces`` for a chain of ``n_joints`` joints."""
-    return np.zeros((2, n_joints, 3 + 3 * n_branches)), np.zeros(3)
+    """Zeroed (memory, clock) arrays of ``chain_forces`` for a chain of ``n_joints`` joints (the clock's cache
+    empty: a step dt of -1)."""
+    clock = np.zeros(CLOCK_STATE + 1 + FACTOR_ROWS * n_branches)
+    clock[CLOCK_STATE] = -1.0
+    return np.zeros((2, n_joints, 3 + 3 * n_branches)), clock

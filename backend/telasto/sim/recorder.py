@@ -15,6 +15,15 @@ import numpy as np
 from telasto.sim.controller import SpeedController
 from telasto.sim.losses import LossAudit, rigid_body_masses
 from telasto.sim.model import BuiltModel
+from telasto.sim.sample_kernel import (
+    S_ENERGY,
+    S_FINITE,
+    S_POINTS,
+    S_TRACK_SPEED,
+    max_path_distance,
+    path_rows,
+    sample_belt,
+)
 from telasto.sim.track_element import TrackElement
 from telasto.sim_contract.results import ProgressCallback, ProgressEvent
 
@@ -89,7 +98,11 @@ class Recorder(DivergenceWatch):
         self._idler = None if idler is None else built.mbs.GetNodeODE2Index(built.holder_nodes[idler])
         self._rail_e = np.subtract(built.rig.rail.rear, built.rig.rail.front)
         self._rail_e = self._rail_e / np.linalg.norm(self._rail_e)
-        self._points = tension_points(built)
+        self._points = tension_points(built)  # upper_run, lower_run: the order of SERIES_KEYS' tensions
+        self._point_array = np.array(list(self._points.values()), dtype=float)
+        self._poses = np.zeros((self._n, 3))
+        self._sample_out = np.zeros(S_POINTS + 2 * len(self._points))
+        self._path_rows = path_rows(built.wrap.path.pieces)
         self._next = np.roll(np.arange(self._n), -1)  # index of the following segment round the loop
         self._wheels = [(w.name, built.mbs.GetNodeODE2Index(built.holder_nodes[w.name]) + 2) for w in built.rig.wheels]
         element = built.general_contact
@@ -126,38 +139,34 @@ class Recorder(DivergenceWatch):
         return True
 
     def _sample(self, mbs: Any, t: float) -> bool:
-        q = np.asarray(mbs.systemData.GetODE2Coordinates(copy=False))
-        qt = np.asarray(mbs.systemData.GetODE2Coordinates_t(copy=False))
-        n3 = 3 * self._n
-        if not (np.isfinite(q).all() and np.isfinite(qt).all()):
+        q = mbs.systemData.GetODE2Coordinates(copy=False)
+        qt = mbs.systemData.GetODE2Coordinates_t(copy=False)
+        tr, out, poses = self.built.rig.track, self._sample_out, self._poses
+        sample_belt(
+            q,
+            qt,
+            self._seg0,
+            self.built.segment_reference,
+            0.5 * tr.pitch_m,
+            tr.segment_mass_kg,
+            tr.segment_inertia_kgm2,
+            self._point_array,
+            poses,
+            out,
+        )
+        if out[S_FINITE] == 0.0:
             return self._diverge(t, "non-finite state")
-        poses = self.built.segment_reference + q[self._seg0 : self._seg0 + n3].reshape(self._n, 3)
-        vel = qt[self._seg0 : self._seg0 + n3].reshape(self._n, 3)
-        axis = np.stack((np.cos(poses[:, 2]), np.sin(poses[:, 2])), axis=1)  # segment directions, computed once
-        track_speed = float(np.mean(np.einsum("ij,ij->i", vel[:, :2], axis)))
-        omega = float(qt[self._spr + 2])
-        energy = self._kinetic_energy(vel)
+        energy = float(out[S_ENERGY])
         if energy > self._energy_limit:
             return self._diverge(t, f"runaway kinetic energy {energy:.0f} J")
-        if len(self.rows) % DEVIATION_CHECK_EVERY == 0:
-            front = poses[:, :2] - (0.5 * self.built.rig.track.pitch_m) * axis
-            deviation = float(np.max(self.built.wrap.path.distance_to(front)))
-            self.max_deviation_m = max(self.max_deviation_m, deviation)
-            if deviation > self.built.settings.max_path_deviation_m:
-                return self._diverge(t, f"a segment left its path by {deviation * 1e3:.0f} mm")
-        tensions = self._tensions(poses, axis)
+        if len(self.rows) % DEVIATION_CHECK_EVERY == 0 and not self._within_path(t, poses):
+            return False
+        tensions = self._tensions(out)
         idler = 0.0 if self._idler is None else float(q[self._idler : self._idler + 2] @ self._rail_e)
         r_eff = self.built.rig.controller.effective_radius_m
+        omega = float(qt[self._spr + 2])
         self.rows.append(
-            [
-                t,
-                self._torque,
-                omega * r_eff * 3.6,
-                track_speed * 3.6,
-                tensions["upper_run"],
-                tensions["lower_run"],
-                idler * 1e3,
-            ]
+            [t, self._torque, omega * r_eff * 3.6, float(out[S_TRACK_SPEED]) * 3.6, *tensions, idler * 1e3]
             + [float(qt[i]) for _, i in self._wheels]
         )
         if t + 1e-12 >= self._next_pose:
@@ -166,24 +175,19 @@ class Recorder(DivergenceWatch):
             self.pose_frames.append(poses.copy())
         return True
 
-    def _kinetic_energy(self, vel: np.ndarray) -> float:
-        tr = self.built.rig.track
-        return float(
-            0.5 * tr.segment_mass_kg * np.sum(vel[:, :2] ** 2) + 0.5 * tr.segment_inertia_kgm2 * np.sum(vel[:, 2] ** 2)
-        )
+    def _within_path(self, t: float, poses: np.ndarray) -> bool:
+        """Check the segments' front joints against the wrap path; False (diverged) when one left it."""
+        deviation = float(max_path_distance(poses, 0.5 * self.built.rig.track.pitch_m, self._path_rows))
+        self.max_deviation_m = max(self.max_deviation_m, deviation)
+        if deviation > self.built.settings.max_path_deviation_m:
+            return self._diverge(t, f"a segment left its path by {deviation * 1e3:.0f} mm")
+        return True
 
-    def _tensions(self, poses: np.ndarray, axis: np.ndarray) -> dict[str, float]:
-        """Longitudinal force (N) of the connection nearest each named point; connection k joins segment k's
-        rear joint to segment k + 1's front joint, its stretch measured along segment k's axis."""
-        half = 0.5 * self.built.rig.track.pitch_m
-        rear = poses[:, :2] + half * axis
-        front_next = (poses[:, :2] - half * axis)[self._next]
-        stretch = np.einsum("ij,ij->i", front_next - rear, axis)
-        out = {}
-        for name, point in self._points.items():
-            k = int(np.argmin(np.sum((rear - point) ** 2, axis=1)))
-            out[name] = float(self.built.connection_force_n(stretch[k : k + 1], np.array([k]))[0])
-        return out
+    def _tensions(self, out: np.ndarray) -> list[float]:
+        """Longitudinal force (N) of the connection nearest each tension point (``sample_belt``'s ``out``), in
+        the order of ``tension_points``; with the hysteretic joints the branch stresses are included."""
+        pairs = out[S_POINTS:].reshape(-1, 2)
+        return [float(f) for f in self.built.connection_force_n(pairs[:, 1], pairs[:, 0].astype(np.int64))]
 
     def _progress(self, t: float) -> bool:
         if self.on_progress is None:

@@ -115,6 +115,8 @@ class TrackElement:
     # the force log (kernel_base.log_force: rec_i, rec_f, rec_state), switched on by the loss audit
     log: tuple[np.ndarray, np.ndarray, np.ndarray] = field(init=False)
     _system: Any = field(init=False, default=None)
+    _views: tuple[Any, Any] | None = field(init=False, default=None)  # the state vectors' views (user_function)
+    _last_t: float = field(init=False, default=-math.inf)
     _head: tuple[Any, ...] = field(init=False, default=())
     _tail: tuple[Any, ...] = field(init=False, default=())
 
@@ -171,11 +173,17 @@ class TrackElement:
     def user_function(self, mbs: Any, t: float, item: int, q: Any, q_t: Any) -> list[float]:
         """Exudyn's force user function. The system vectors hold the stage state being evaluated (checked for
         VelocityVerlet and RK44 against the ``q``, ``q_t`` arguments), and reading them as views is cheaper
-        than converting the argument lists."""
-        sd = self._system  # (``forces`` inlined: a Python frame less per step)
-        _track_forces(
-            sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t, *self._tail
-        )
+        than converting the argument lists.
+
+        The views are taken at the first call and kept: Exudyn allocates the state vectors at ``Assemble`` and
+        a solve writes into them in place (one buffer per run, checked for both integrators). A call earlier
+        than the last one (a new solve) takes them afresh."""
+        views = self._views
+        if views is None or t < self._last_t:
+            sd = self._system
+            views = self._views = (sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False))
+        self._last_t = t
+        _track_forces(views[0], views[1], *self._head, t, *self._tail)  # (``forces`` inlined: a frame less)
         self.calls += 1
         return self.out.tolist()
 

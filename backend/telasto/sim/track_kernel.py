@@ -30,6 +30,7 @@ from telasto.sim.chain_kernel import P_BENDING as P_BENDING  # the slots, re-exp
 from telasto.sim.chain_kernel import P_JOINT_ACROSS as P_JOINT_ACROSS
 from telasto.sim.chain_kernel import P_JOINT_ALONG as P_JOINT_ALONG
 from telasto.sim.chain_kernel import chain_forces as joint_forces
+from telasto.sim.chain_kernel import new_memory
 from telasto.sim.kernel_base import apply_force as _apply
 from telasto.sim.kernel_base import log_force, new_log, node_states
 from telasto.sim.kernel_base import point_velocity as _point_velocity
@@ -327,8 +328,7 @@ def warm_up() -> None:
         np.zeros(3),
         np.zeros((0, 9)),
         np.ones((10, 1)),
-        np.zeros((2, n, 6)),
-        np.zeros(3),
+        *new_memory(n, 1),
         0.0,
         *no_teeth(),
         *new_log(1),

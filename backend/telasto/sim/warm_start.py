@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from telasto.sim.chain_kernel import CLOCK_STATE
 from telasto.sim.engine import exu
 from telasto.sim.model import BuiltModel
 from telasto.sim_contract.results import WarmState
@@ -58,7 +59,7 @@ def capture(built: BuiltModel, controller: Any, time_s: float, speed_kmh: float)
         system_state=[list(map(float, part)) for part in built.mbs.systemData.GetSystemState()],
         reference=_reference(built),
         memory=None if memory is None else np.asarray(memory).tolist(),
-        clock=None if clock is None else [float(v) for v in clock],
+        clock=None if clock is None else [float(v) for v in clock[:CLOCK_STATE]],  # not the factors' cache
         controller_integral_rad=float(controller.integral_rad),
         controller_torque_nm=float(controller.torque_nm),
     )
@@ -90,7 +91,7 @@ def load(built: BuiltModel, state: WarmState, recorder: Any) -> None:
     element = built.general_contact
     if state.memory is not None:
         element.memory[...] = np.asarray(state.memory, dtype=float)
-        element.clock[...] = np.asarray(state.clock, dtype=float)
+        element.clock[:CLOCK_STATE] = np.asarray(state.clock[:CLOCK_STATE], dtype=float)
     recorder.controller.integral_rad = state.controller_integral_rad
     recorder.controller.torque_nm = state.controller_torque_nm
     recorder._torque = state.controller_torque_nm  # the load of the first step, before the controller updates
