@@ -89,7 +89,7 @@ def load(built: BuiltModel, state: WarmState, recorder: Any) -> None:
     parts[0] = list(np.asarray(parts[0]) + shift)
     built.mbs.systemData.SetSystemState(parts, configuration=exu.ConfigurationType.Initial)
     element = built.general_contact
-    if state.memory is not None:
+    if state.memory is not None and state.clock is not None:
         element.memory[...] = np.asarray(state.memory, dtype=float)
         element.clock[:CLOCK_STATE] = np.asarray(state.clock[:CLOCK_STATE], dtype=float)
     recorder.controller.integral_rad = state.controller_integral_rad
