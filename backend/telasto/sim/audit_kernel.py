@@ -43,7 +43,7 @@ def settle_step(
     the step from the end-of-step velocities ``v_prev`` to ``v`` (system ODE2 vectors; ``idx``: each element
     node's first index), h / 4 (F(n) + F(n+1)) . (v(n) + v(n+1)) with ``quarter_step_s`` = h / 4 (0: the step
     only turns the buffers). Then the latest call's buffer becomes the previous one, the other is emptied for
-    the next call, and ``v_prev`` takes ``v``."""
+    the next call. The caller moves ``v`` into ``v_prev`` after settling all its logs over the same step."""
     n_dense = rec_f.shape[1] - rec_i.shape[1]
     n_nodes = n_dense // 3
     if quarter_step_s != 0.0:
@@ -58,4 +58,3 @@ def settle_step(
     rs[S_BUFFER] = other
     rs[S_COUNT0 + other] = 0
     rec_f[other, :n_dense, :] = 0.0
-    v_prev[:] = v

@@ -8,8 +8,8 @@ of two buffers (the call's and the previous call's). ``rec_f`` (2, 3 n + cap, 3)
 dense, row slot * n + node for the belt's slots 0-2 on the element's n nodes (every joint writes them:
 summing in place is cheaper than a record each), then up to ``cap`` records, tagged by ``rec_i`` (2, cap, 2)
 int [slot, node]; ``rec_state`` int [buffer being written, records in buffer 0, in buffer 1, on, records
-dropped for lack of room, power wanted: 0 when nobody reads the ``power`` slots (the log replaces them), which
-spares the Maxwell dashpots' closed-form power on every call].
+dropped for lack of room (the audit raises on any: ``sim/losses.py``), power wanted: 0 when nobody reads the
+``power`` slots (the log replaces them), which spares the Maxwell dashpots' closed-form power on every call].
 """
 
 from __future__ import annotations
@@ -111,6 +111,28 @@ def log_dense(
     rec_f[b, row, 0] += fx
     rec_f[b, row, 1] += fy
     rec_f[b, row, 2] += (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
+
+
+@njit(cache=True, inline="always")
+def log_generalized(
+    rec_i: np.ndarray, rec_f: np.ndarray, rs: np.ndarray, slot: int, node: int, fx: float, fy: float, moment: float
+) -> None:
+    """Log the generalized force (fx, fy, ``moment`` about the node) on ``node`` under ``slot`` (when the log is
+    on): for callers that have the moment arm already (``sim/vehicle/loss_kernel.py``)."""
+    if node < 0 or rs[S_ON] == 0:
+        return
+    b = rs[S_BUFFER]
+    n = rs[S_COUNT0 + b]
+    if n >= rec_i.shape[1]:
+        rs[S_DROPPED] += 1
+        return
+    rec_i[b, n, 0] = slot
+    rec_i[b, n, 1] = node
+    row = rec_f.shape[1] - rec_i.shape[1] + n
+    rec_f[b, row, 0] = fx
+    rec_f[b, row, 1] = fy
+    rec_f[b, row, 2] = moment
+    rs[S_COUNT0 + b] = n + 1
 
 
 def new_log(capacity: int, n_nodes: int = 0) -> tuple[np.ndarray, np.ndarray, np.ndarray]:

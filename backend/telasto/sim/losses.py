@@ -20,12 +20,13 @@ return), ``friction``, ``bearing``, ``tensioner`` and ``bearing_friction``.
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from typing import Any, Protocol
 
 import numpy as np
 
 from telasto.sim.audit_kernel import settle_step
-from telasto.sim.kernel_base import S_ON, S_POWER
+from telasto.sim.kernel_base import S_DROPPED, S_ON, S_POWER
 
 
 class PowerSource(Protocol):
@@ -37,11 +38,17 @@ class PowerSource(Protocol):
     def take_power(self) -> tuple[np.ndarray, int]: ...
 
 
-class LoggedSource(PowerSource, Protocol):
-    """A source that also logs its forces (``kernel_base.log_force``): the end-of-step accounting."""
+class ForceLogged(Protocol):
+    """Named slots whose forces go to a force log (``kernel_base.log_force``): the end-of-step accounting;
+    ``idx``: the first ODE2 index of each of the log's nodes."""
 
+    power_names: list[str]
     log: tuple[np.ndarray, np.ndarray, np.ndarray]
     idx: np.ndarray
+
+
+class LoggedSource(PowerSource, ForceLogged, Protocol):
+    """A source that also logs its forces (the track element)."""
 
 
 def rigid_body_masses(mbs: Any) -> np.ndarray:
@@ -56,12 +63,19 @@ def rigid_body_masses(mbs: Any) -> np.ndarray:
     return masses
 
 
+class ForceLogOverflowError(RuntimeError):
+    """A force log ran out of room: the dropped records' work would be missing from the budget."""
+
+
 class LossAudit:
     """Per-step integration of the absorbed energies and of the motor's work inside ``window`` (s).
 
     ``end_of_step`` (Velocity Verlet, a source with a force log): each law's and the motor's work as the
-    integrator does it (``audit_kernel.settle_step``); otherwise (RK44) the mean over a step's calls of the
-    power each law reports, times the step, and the motor's torque times the sprocket's rotation."""
+    integrator does it (``audit_kernel.settle_step``), over the logs of ``source`` and of the ``extra`` logged
+    sources (their slots follow the source's); otherwise (RK44) the mean over a step's calls of the power each
+    law reports, times the step, and the motor's torque times the sprocket's rotation. The full vehicle
+    (``sim/vehicle/losses.py``) overrides the hooks ``_omega``, ``_stored_prev_j``, ``_log_closed_call`` and
+    ``_log_next_call``."""
 
     def __init__(
         self,
@@ -70,19 +84,27 @@ class LossAudit:
         sprocket_angle_index: int,
         masses: np.ndarray,
         end_of_step: bool = True,
+        extra: Sequence[ForceLogged] = (),
     ) -> None:
         self.source, self.window, self._angle, self._masses = source, window, sprocket_angle_index, masses
-        self.energy_j = np.zeros(len(source.power_names))
+        self.end_of_step = end_of_step and hasattr(source, "log")
+        sources: list[Any] = [source, *extra] if self.end_of_step else [source]
+        self.names = [name for s in sources for name in s.power_names]
+        self.energy_j = np.zeros(len(self.names))
+        self._logs: list[tuple[tuple[np.ndarray, np.ndarray, np.ndarray], np.ndarray, np.ndarray]] = []
+        start = 0
+        for s in sources if self.end_of_step else []:  # each log settles into its view of ``energy_j``
+            self._logs.append((s.log, s.idx, self.energy_j[start : start + len(s.power_names)]))
+            start += len(s.power_names)
         self.motor_j = 0.0
         self.duration_s = 0.0
-        self.kinetic_j: list[float] = []  # at the window's first and latest step
+        self.kinetic_j: list[float] = []  # stored energy at the window's first and latest step
         self.opens_s = window[0] - 1e-3  # the caller may skip ``step`` before this time (a step is < 1 ms)
-        self.end_of_step = end_of_step and hasattr(source, "log")
         self._v_prev = np.zeros(masses.size)  # end-of-step velocities of the previous step
         self._last: tuple[float, float, float | None] | None = None
         self._last_mean: tuple[float, float, float] | None = None  # (time, sprocket angle, torque of the step)
-        if self.end_of_step:  # nobody reads the power slots: spare the kernel their branch power
-            self._log_state()[S_POWER] = 0
+        for log, _, _ in self._logs:  # nobody reads the power slots: spare the kernel their branch power
+            log[2][S_POWER] = 0
 
     def step(self, mbs: Any, t: float, torque_nm: float) -> None:
         """Close the step that ended at ``t`` and open the next, driven by ``torque_nm`` (call every pre-step
@@ -94,14 +116,14 @@ class LossAudit:
 
     def _step_end_of_step(self, mbs: Any, t: float, torque_nm: float) -> None:
         """``_last`` = (time of the previous pre-step, torque of this step's call, torque of the call before)."""
-        source: Any = self.source
-        rec_i, rec_f, rs = source.log
         v = mbs.systemData.GetODE2Coordinates_t(copy=False)
-        if self._last is None:  # switch the log on: the next call is the first one logged
-            rs[:S_POWER] = 0
-            rec_f[:] = 0.0
-            rs[S_ON] = 1
+        if self._last is None:  # switch the logs on: the next call is the first one logged
+            for (_, rec_f, rs), _, _ in self._logs:
+                rs[:S_POWER] = 0
+                rec_f[:] = 0.0
+                rs[S_ON] = 1
             self._v_prev[:] = v
+            self._log_next_call(mbs)
             self._last = (t, torque_nm, None)
             return
         t0, torque, torque0 = self._last
@@ -109,19 +131,34 @@ class LossAudit:
         inside = torque0 is not None and self.window[0] <= t0 and t <= self.window[1] + 1e-12
         if inside and torque0 is not None:
             if not self.kinetic_j:
-                self.kinetic_j = [self._kinetic(self._v_prev)] * 2
-            self.motor_j += 0.25 * h * (torque0 + torque) * (self._v_prev[self._angle] + v[self._angle])
+                self.kinetic_j = [self._stored_prev_j()] * 2
+            self.motor_j += 0.25 * h * (torque0 + torque) * (self._omega(self._v_prev) + self._omega(v))
             self.duration_s += h
-        settle_step(rec_i, rec_f, rs, source.idx, self._v_prev, v, 0.25 * h if inside else 0.0, self.energy_j)
-        if inside and t + h > self.window[1] + 1e-12:  # the window's last step: its end state; the log off
-            self.kinetic_j[1] = self._kinetic(v)
-            rs[S_ON] = 0
+        self._log_closed_call(mbs, h)
+        for (rec_i, rec_f, rs), idx, energy in self._logs:
+            settle_step(rec_i, rec_f, rs, idx, self._v_prev, v, 0.25 * h if inside else 0.0, energy)
+        self._v_prev[:] = v
+        self._log_next_call(mbs)
+        if inside and t + h > self.window[1] + 1e-12:  # the window's last step: its end state; the logs off
+            self.kinetic_j[1] = self._stored_prev_j()
+            for log, _, _ in self._logs:
+                log[2][S_ON] = 0
             self.opens_s = math.inf
         self._last = (t, torque_nm, torque)
 
-    def _log_state(self) -> np.ndarray:
-        source: Any = self.source
-        return source.log[2]
+    def _omega(self, v: np.ndarray) -> float:
+        """The speed (rad/s) the drive torque works on."""
+        return float(v[self._angle])
+
+    def _stored_prev_j(self) -> float:
+        """Stored energy (J) at the end of the latest settled step: here the bodies' kinetic energy."""
+        return self._kinetic(self._v_prev)
+
+    def _log_closed_call(self, mbs: Any, h: float) -> None:
+        """Hook: log forces of the call of the step that just closed (step ``h``) the kernels did not log."""
+
+    def _log_next_call(self, mbs: Any) -> None:
+        """Hook: log the loads held over the next step (its call), after the buffers have turned."""
 
     def _step_mean_power(self, mbs: Any, t: float, torque_nm: float) -> None:
         angle = float(mbs.systemData.GetODE2Coordinates(copy=False)[self._angle])
@@ -144,14 +181,23 @@ class LossAudit:
     def _kinetic(self, v: np.ndarray) -> float:
         return 0.5 * float(np.dot(self._masses, np.asarray(v) ** 2))
 
+    def check_logs(self) -> None:
+        """Raise ``ForceLogOverflowError`` if a log dropped records (their work would sit in the remainder)."""
+        for (_, _, rs), _, _ in self._logs:
+            if rs[S_DROPPED] > 0:
+                raise ForceLogOverflowError(f"loss audit: a force log dropped {int(rs[S_DROPPED])} records")
+
     def budget(self) -> dict[str, Any] | None:
         """Mean powers (W) over the part of the window the run covered; None before the window."""
+        self.check_logs()
         if self.duration_s <= 0.0:
             return None
         d = self.duration_s
+        if self.end_of_step and math.isfinite(self.opens_s):  # the run ended inside the window
+            self.kinetic_j[1] = self._stored_prev_j()
         return budget_dict(
             self.motor_j / d,
-            {n: float(e) / d for n, e in zip(self.source.power_names, self.energy_j, strict=True)},
+            {n: float(e) / d for n, e in zip(self.names, self.energy_j, strict=True)},
             (self.kinetic_j[1] - self.kinetic_j[0]) / d,
             (self.window[0], self.window[0] + d),
         )

@@ -1,5 +1,5 @@
-"""The vehicle's force elements as rows of the loss kernel (``loss_kernel.py``), the held loads it reads, the
-road's powers and the kinetic and gravity energy (the loss budget, ``losses.py``).
+"""The vehicle's force elements as rows of the loss kernel (``loss_kernel.py``), the held loads it logs, the
+road's forces and the kinetic and gravity energy (the loss budget, ``losses.py``).
 
 Body frames: a body's local point is its nominal hardpoint minus its nominal cm (nominal angle 0; the node's
 reference angle is the start pitch). Values repeat the ones ``model.py`` gives the connectors, from the same
@@ -92,7 +92,7 @@ def _line_rows(rig: VehicleRig, row: _RowMaker) -> list[list[float]]:
                 f.i_at,
                 f.body_j,
                 f.j_at,
-                f.damping_ns_per_m,
+                f.damping_ns_per_m if damper else 0.0,  # the straps have no damper (``model._add_link_forces``)
                 f.name if damper else "stops",
                 f.stiffness_n_per_m,
                 f.free_length_m,
@@ -221,34 +221,58 @@ def update_loads(model: Any, loads: np.ndarray, aero_n: float) -> None:
     loads[5, lk.LD_FX] = rig.towing_force_n
 
 
-def road_powers(ground: RoadGround, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
-    """(track impact, track friction, front impact, front friction) power (W) the road takes, ``ROAD_NAMES``."""
+def road_forces(
+    ground: RoadGround, q: np.ndarray, v: np.ndarray, slots: tuple[int, int, int, int]
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """The road's forces on the touching segments' and the front wheel's contact points at the state (q, v),
+    each split into its normal and its tangential (friction) part: (nodes: first ODE2 index, rows X, Y, arm x,
+    arm y from the node (world), slots) for ``loss_kernel.log_points``; ``slots`` in ``ROAD_NAMES`` order."""
     n = len(ground.connectors)
     s0 = ground._seg0
     poses = ground._reference + q[s0 : s0 + 3 * n].reshape(n, 3)
-    vel = qt[s0 : s0 + 3 * n].reshape(n, 3)
+    vel = v[s0 : s0 + 3 * n].reshape(n, 3)
     a = poses[:, 2]
-    outward = np.column_stack([np.sin(a), -np.cos(a)])
-    point = poses[:, :2] + ground.r_j * outward
-    v = vel[:, :2] + vel[:, 2:3] * ground.r_j * np.column_stack([-outward[:, 1], outward[:, 0]])
-    track = _split(ground.track_law, point, v)
+    arm = ground.r_j * np.column_stack([np.sin(a), -np.cos(a)])
+    v_point = vel[:, :2] + vel[:, 2:3] * np.column_stack([-arm[:, 1], arm[:, 0]])
     i, radius = ground._front, ground.rig.front.radius_m
-    p = np.array([[ground._front_ref[0] + q[i], ground._front_ref[1] + q[i + 1] - radius]])
-    vf = np.array([[qt[i] + qt[i + 2] * radius, qt[i + 1]]])
-    front = _split(ground.front_law, p, vf)
-    return np.array([*track, *front])
+    front_arm = np.array([[0.0, -radius]])
+    front_p = np.array([[ground._front_ref[0] + q[i], ground._front_ref[1] + q[i + 1]]]) + front_arm
+    front_v = np.array([[v[i] + v[i + 2] * radius, v[i + 1]]])
+    track = _split(ground.track_law, poses[:, :2] + arm, v_point, arm)
+    front = _split(ground.front_law, front_p, front_v, front_arm)
+    nodes = np.concatenate([s0 + 3 * np.arange(n), [i]])
+    rows = np.vstack([track, front])  # (n + 1, 2, 4): per point its normal and its tangential part
+    touching = np.any(rows[:, :, :2] != 0.0, axis=(1, 2))
+    parts = np.array([[slots[0], slots[1]]] * n + [[slots[2], slots[3]]], dtype=np.int64)
+    return (
+        np.repeat(nodes[touching], 2).astype(np.int64),
+        rows[touching].reshape(-1, 4),
+        parts[touching].reshape(-1),
+    )
 
 
-def _split(law: Any, point: np.ndarray, v: np.ndarray) -> tuple[float, float]:
-    """(normal, friction) power the road law takes from contact points moving at ``v``: -F_n v_n, -F_t v_t."""
+def _split(law: Any, point: np.ndarray, v: np.ndarray, arm: np.ndarray) -> np.ndarray:
+    """(k, 2, 4): the road law's force on contact points moving at ``v``, its normal and its tangential part
+    (X, Y, then the point's arm from its node)."""
     fx, fz = law.force(point[:, 0], point[:, 1], v[:, 0], v[:, 1], NUMPY_OPS)
     if law.profile:
         _, nx, nz, tx, tz = law.frame(point[:, 0], NUMPY_OPS)
     else:
         nx, nz, tx, tz = 0.0, 1.0, 1.0, 0.0
     f_n, f_t = fx * nx + fz * nz, fx * tx + fz * tz
-    v_n, v_t = v[:, 0] * nx + v[:, 1] * nz, v[:, 0] * tx + v[:, 1] * tz
-    return float(-np.sum(f_n * v_n)), float(-np.sum(f_t * v_t))
+    out = np.empty((point.shape[0], 2, 4))
+    out[:, 0, 0], out[:, 0, 1] = f_n * nx, f_n * nz
+    out[:, 1, 0], out[:, 1, 1] = f_t * tx, f_t * tz
+    out[:, :, 2:] = arm[:, None, :]
+    return out
+
+
+def log_capacity(rows: AuditRows, n_segments: int) -> int:
+    """Records one call of the vehicle's force log can hold at most: two per connector row, one per load row,
+    two per segment (the snow's pressure and shear, or the road's normal and friction force) and two for the
+    front wheel on a road. Exact: the log cannot overflow."""
+    connectors = rows.bushings.shape[0] + rows.lines.shape[0] + rows.sliders.shape[0]
+    return 2 * connectors + rows.loads.shape[0] + 2 * (n_segments + 1)
 
 
 def kinetic_and_gravity_j(model: Any, ref: np.ndarray, q: np.ndarray, qt: np.ndarray) -> float:

@@ -1,10 +1,14 @@
-"""Compiled power accounting of the vehicle's own force elements (numba), for the loss budget (``losses.py``).
+"""Compiled force log of the vehicle's own force elements (numba), for the loss budget (``losses.py``).
 
 Exudyn plane (X, Y) = telasto (x, z), SI. A body point is given by its node's ODE2 index and its position in
-the body frame (nominal geometry minus the body's nominal cm; the node's angle = reference + q). Every
-function ADDS the power (W) an element absorbs from the vehicle into ``power[slot]``; nothing here changes a
-force: the elements are Exudyn connectors, compiled connectors or loads set elsewhere, and these rows repeat
-their laws' dissipative parts only.
+the body frame (nominal geometry minus the body's nominal cm; the node's angle = reference + q). The
+functions write the generalized forces (X, Y, moment about the node) the elements' dissipative parts set on
+each node into the vehicle's force log (``kernel_base.log_generalized``; a record's node is the node's first
+ODE2 index), from which ``audit_kernel.settle_step`` takes their work over the step as Velocity Verlet does
+it. Nothing here changes a force: the elements are Exudyn connectors, compiled connectors or loads set
+elsewhere, and these rows repeat their laws. The connectors are evaluated at the state of the step's force
+call, the end position q(n+1) with the half-step velocity (q(n+1) - q(n)) / h; the held loads are logged as
+they are set for the next call.
 """
 
 from __future__ import annotations
@@ -13,6 +17,8 @@ import math
 
 import numpy as np
 from numba import njit
+
+from telasto.sim.kernel_base import log_generalized
 
 # point rows (isotropic bushing dampers between two body points; a spring-damper line; a one-sided stop)
 R_I, R_IX, R_IY, R_J, R_JX, R_JY, R_C, R_SLOT, R_K, R_L0, R_SENSE = range(11)
@@ -24,140 +30,175 @@ S_CHASSIS, S_AX, S_AY, S_FRONT, S_CX, S_CY, S_SLOT, S_PHI, S_KX, S_KY = range(10
 N_SLIDER = 10
 # load rows: node, X force, Y force, moment (held since their last update), slot
 LD_NODE, LD_FX, LD_FY, LD_M, LD_SLOT = range(5)
-# slots of the snow's segment loads (see ``segment_power``)
+# slots of the snow's segment loads, from the first snow slot (see ``log_held``)
 SNOW_NORMAL, SNOW_SHEAR, SNOW_BULLDOZING = range(3)
 
 
 @njit(cache=True)
 def point_state(
     q: np.ndarray, qt: np.ndarray, ref: np.ndarray, i: int, lx: float, ly: float
-) -> tuple[float, float, float, float]:
-    """World (x, y, vx, vy) of the body point (lx, ly) of the node whose ODE2 coordinates start at ``i``;
-    ``ref[i]``: that node's reference coordinates (``ref`` is indexed by ODE2 index)."""
+) -> tuple[float, float, float, float, float, float]:
+    """World (x, y, vx, vy) of the body point (lx, ly) of the node whose ODE2 coordinates start at ``i``, and
+    its arm (rx, ry) from the node (world); ``ref[i]``: that node's reference coordinates (``ref`` is indexed
+    by ODE2 index)."""
     a = ref[i, 2] + q[i + 2]
     c, s = math.cos(a), math.sin(a)
     rx, ry = c * lx - s * ly, s * lx + c * ly
     w = qt[i + 2]
-    return ref[i, 0] + q[i] + rx, ref[i, 1] + q[i + 1] + ry, qt[i] - w * ry, qt[i + 1] + w * rx
+    return ref[i, 0] + q[i] + rx, ref[i, 1] + q[i + 1] + ry, qt[i] - w * ry, qt[i + 1] + w * rx, rx, ry
+
+
+@njit(cache=True, inline="always")
+def _log_pair(
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
+    slot: int,
+    i: int,
+    rix: float,
+    riy: float,
+    j: int,
+    rjx: float,
+    rjy: float,
+    fx: float,
+    fy: float,
+) -> None:
+    """Force (fx, fy) on node j at arm (rjx, rjy), its reaction on node i at arm (rix, riy)."""
+    rec_i, rec_f, rs = log
+    log_generalized(rec_i, rec_f, rs, slot, j, fx, fy, rjx * fy - rjy * fx)
+    log_generalized(rec_i, rec_f, rs, slot, i, -fx, -fy, -(rix * fy - riy * fx))
 
 
 @njit(cache=True)
-def bushing_power(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, power: np.ndarray) -> None:
-    """Isotropic dampers c |v_j - v_i|^2 between two body points (the linkage's revolute bushings)."""
+def log_bushings(
+    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> None:
+    """Isotropic dampers -c (v_j - v_i) between two body points (the linkage's revolute bushings)."""
     for k in range(rows.shape[0]):
         r = rows[k]
-        _, _, vix, viy = point_state(q, qt, ref, int(r[R_I]), r[R_IX], r[R_IY])
-        _, _, vjx, vjy = point_state(q, qt, ref, int(r[R_J]), r[R_JX], r[R_JY])
-        dvx, dvy = vjx - vix, vjy - viy
-        power[int(r[R_SLOT])] += r[R_C] * (dvx * dvx + dvy * dvy)
+        i, j = int(r[R_I]), int(r[R_J])
+        _, _, vix, viy, rix, riy = point_state(q, qt, ref, i, r[R_IX], r[R_IY])
+        _, _, vjx, vjy, rjx, rjy = point_state(q, qt, ref, j, r[R_JX], r[R_JY])
+        c = r[R_C]
+        _log_pair(log, int(r[R_SLOT]), i, rix, riy, j, rjx, rjy, -c * (vjx - vix), -c * (vjy - viy))
 
 
 @njit(cache=True)
-def _line(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, r: np.ndarray) -> tuple[float, float]:
-    """(length, rate of change) of the line between the row's two body points."""
-    xi, yi, vix, viy = point_state(q, qt, ref, int(r[R_I]), r[R_IX], r[R_IY])
-    xj, yj, vjx, vjy = point_state(q, qt, ref, int(r[R_J]), r[R_JX], r[R_JY])
+def _line(
+    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, r: np.ndarray
+) -> tuple[float, float, float, float, float, float, float, float]:
+    """(length, rate of change, unit vector i -> j (x, y), arms of i and j) of the row's line."""
+    xi, yi, vix, viy, rix, riy = point_state(q, qt, ref, int(r[R_I]), r[R_IX], r[R_IY])
+    xj, yj, vjx, vjy, rjx, rjy = point_state(q, qt, ref, int(r[R_J]), r[R_JX], r[R_JY])
     dx, dy = xj - xi, yj - yi
     length = max(math.sqrt(dx * dx + dy * dy), 1e-12)
-    return length, (dx * (vjx - vix) + dy * (vjy - viy)) / length
+    ux, uy = dx / length, dy / length
+    return length, ux * (vjx - vix) + uy * (vjy - viy), ux, uy, rix, riy, rjx, rjy
 
 
 @njit(cache=True)
-def line_power(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, power: np.ndarray) -> None:
-    """Spring-dampers (c L'^2) and one-sided stops (``R_SENSE`` +1 tension, -1 compression: the force of
-    ``limits.one_sided_force_n`` times L', less the rate of its spring's elastic energy while engaged)."""
+def log_lines(
+    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> None:
+    """Spring-dampers (their damper c L') and one-sided stops (``R_SENSE`` +1 tension, -1 compression: the
+    force of ``limits.one_sided_force_n`` less its spring k (L - L0) while engaged), tension pulling j to i."""
     for k in range(rows.shape[0]):
         r = rows[k]
-        length, rate = _line(q, qt, ref, r)
-        slot = int(r[R_SLOT])
+        length, rate, ux, uy, rix, riy, rjx, rjy = _line(q, qt, ref, r)
         if r[R_SENSE] == 0.0:
-            power[slot] += r[R_C] * rate * rate
-            continue
-        stretch = length - r[R_L0]
-        engaged = stretch > 0.0 if r[R_SENSE] > 0.0 else stretch < 0.0
-        if not engaged:
-            continue
-        force = r[R_K] * stretch + r[R_C] * rate
-        force = max(force, 0.0) if r[R_SENSE] > 0.0 else min(force, 0.0)
-        power[slot] += force * rate - r[R_K] * stretch * rate
+            tension = r[R_C] * rate
+        else:
+            stretch = length - r[R_L0]
+            if not (stretch > 0.0 if r[R_SENSE] > 0.0 else stretch < 0.0):
+                continue
+            force = r[R_K] * stretch + r[R_C] * rate
+            force = max(force, 0.0) if r[R_SENSE] > 0.0 else min(force, 0.0)
+            tension = force - r[R_K] * stretch
+        if tension != 0.0:
+            _log_pair(log, int(r[R_SLOT]), int(r[R_I]), rix, riy, int(r[R_J]), rjx, rjy, -tension * ux, -tension * uy)
 
 
 @njit(cache=True)
-def slider_power(q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, power: np.ndarray) -> None:
-    """The front slider's dampers: c_x vx'^2 + c_y vy'^2 of the front node relative to the chassis' anchor
-    point, in the chassis frame (the rigid-body spring-damper's frame)."""
+def log_sliders(
+    q: np.ndarray, qt: np.ndarray, ref: np.ndarray, rows: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> None:
+    """The front slider's dampers: -(c_x vx' e_x + c_y vy' e_y) on the front node, vx', vy' its velocity
+    relative to the chassis' anchor point in the anchor's frame (the rigid-body spring-damper's frame); the
+    reaction at the anchor. Rows without damping (the tensioner's spring) log nothing."""
     for k in range(rows.shape[0]):
         r = rows[k]
+        if r[S_CX] == 0.0 and r[S_CY] == 0.0:
+            continue
         ic, jf = int(r[S_CHASSIS]), int(r[S_FRONT])
-        _, _, vax, vay = point_state(q, qt, ref, ic, r[S_AX], r[S_AY])
+        _, _, vax, vay, rax, ray = point_state(q, qt, ref, ic, r[S_AX], r[S_AY])
         a = ref[ic, 2] + q[ic + 2] + r[S_PHI]
         c, s = math.cos(a), math.sin(a)
         dvx, dvy = qt[jf] - vax, qt[jf + 1] - vay
-        along, across = c * dvx + s * dvy, -s * dvx + c * dvy
-        power[int(r[S_SLOT])] += r[S_CX] * along * along + r[S_CY] * across * across
+        f_along, f_across = -r[S_CX] * (c * dvx + s * dvy), -r[S_CY] * (-s * dvx + c * dvy)
+        fx, fy = c * f_along - s * f_across, s * f_along + c * f_across
+        _log_pair(log, int(r[S_SLOT]), ic, rax, ray, jf, 0.0, 0.0, fx, fy)
 
 
 @njit(cache=True)
-def load_power(qt: np.ndarray, rows: np.ndarray, power: np.ndarray) -> None:
-    """Power a held load (force at the node, moment) takes from its body: -(F . v + M omega)."""
-    for k in range(rows.shape[0]):
-        r = rows[k]
-        i = int(r[LD_NODE])
-        power[int(r[LD_SLOT])] -= r[LD_FX] * qt[i] + r[LD_FY] * qt[i + 1] + r[LD_M] * qt[i + 2]
-
-
-@njit(cache=True)
-def segment_power(
-    qt: np.ndarray,
-    seg0: int,
-    state: np.ndarray,
-    r_j: float,
-    i_a: int,
-    i_push: int,
-    i_shear: int,
-    i_capped: int,
-    slot0: int,
-    power: np.ndarray,
-) -> None:
-    """Power the snow takes from the segments through its held loads, split: the pressure (normal) force
-    -N (v . n), n = (-sin a, cos a) the belt normal at the update's angle a (it passes through the node: no
-    moment), and the shear force -S t with its moment -S r_j, S (v . t + omega r_j) (the belt's slip over
-    the snow), as ``snow:bulldozing`` where the grouser cap held it, else ``snow:shear``."""
-    for m in range(state.shape[0]):
-        i = seg0 + 3 * m
-        a = state[m, i_a]
-        ca, sa = math.cos(a), math.sin(a)
-        vx, vy, w = qt[i], qt[i + 1], qt[i + 2]
-        power[slot0 + SNOW_NORMAL] -= state[m, i_push] * (-sa * vx + ca * vy)
-        shear = state[m, i_shear] * (ca * vx + sa * vy + w * r_j)
-        power[slot0 + (SNOW_BULLDOZING if state[m, i_capped] > 0.0 else SNOW_SHEAR)] += shear
-
-
-@njit(cache=True)
-def vehicle_power(
-    q: np.ndarray,
-    qt: np.ndarray,
-    ref: np.ndarray,
-    bushings: np.ndarray,
-    lines: np.ndarray,
-    sliders: np.ndarray,
+def log_held(
     loads: np.ndarray,
     seg0: int,
     state: np.ndarray,
     r_j: float,
     snow_slot: int,
-    power: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
-    """All of the above in one call (the per-step cost is the calls'): ``power`` is overwritten; the snow's
-    segment loads only with ``snow_slot`` >= 0 (``state``: ``snow_kernel`` columns S_A, S_PUSH, S_SHEAR,
-    S_CAPPED = 0, 4, 5, 6)."""
-    power[:] = 0.0
-    bushing_power(q, qt, ref, bushings, power)
-    line_power(q, qt, ref, lines, power)
-    slider_power(q, qt, ref, sliders, power)
-    load_power(qt, loads, power)
-    if snow_slot >= 0:
-        segment_power(qt, seg0, state, r_j, 0, 4, 5, 6, snow_slot, power)
+    """The held loads of the next step: each load row's force at its node and moment, and with ``snow_slot``
+    >= 0 the snow's segment loads (``state``: ``snow_kernel`` columns S_A, S_PUSH, S_SHEAR, S_CAPPED = 0, 4, 5,
+    6), split: the pressure N n, n = (-sin a, cos a) the belt normal at the update's angle a (through the node:
+    no moment), and the shear -S t at the outer point, moment -S r_j, as ``snow:bulldozing`` where the
+    grouser cap held it, else ``snow:shear``."""
+    rec_i, rec_f, rs = log
+    for k in range(loads.shape[0]):
+        r = loads[k]
+        log_generalized(rec_i, rec_f, rs, int(r[LD_SLOT]), int(r[LD_NODE]), r[LD_FX], r[LD_FY], r[LD_M])
+    if snow_slot < 0:
+        return
+    for m in range(state.shape[0]):
+        i = seg0 + 3 * m
+        ca, sa = math.cos(state[m, 0]), math.sin(state[m, 0])
+        push, shear = state[m, 4], state[m, 5]
+        if push != 0.0:
+            log_generalized(rec_i, rec_f, rs, snow_slot + SNOW_NORMAL, i, -push * sa, push * ca, 0.0)
+        if shear != 0.0:
+            slot = snow_slot + (SNOW_BULLDOZING if state[m, 6] > 0.0 else SNOW_SHEAR)
+            log_generalized(rec_i, rec_f, rs, slot, i, -shear * ca, -shear * sa, -shear * r_j)
+
+
+@njit(cache=True)
+def log_points(
+    nodes: np.ndarray, forces: np.ndarray, slots: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+) -> None:
+    """Forces at body points: per row of ``forces`` (X, Y, arm x, arm y) on node ``nodes[k]`` (first ODE2
+    index) under ``slots[k]`` (the road contacts, evaluated in numpy: ``audit_rows.road_forces``)."""
+    rec_i, rec_f, rs = log
+    for k in range(nodes.shape[0]):
+        fx, fy, rx, ry = forces[k, 0], forces[k, 1], forces[k, 2], forces[k, 3]
+        log_generalized(rec_i, rec_f, rs, int(slots[k]), int(nodes[k]), fx, fy, rx * fy - ry * fx)
+
+
+@njit(cache=True)
+def log_connectors(
+    q: np.ndarray,
+    q_prev: np.ndarray,
+    h: float,
+    ref: np.ndarray,
+    bushings: np.ndarray,
+    lines: np.ndarray,
+    sliders: np.ndarray,
+    v_half: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
+) -> None:
+    """The connectors' dissipative forces at the state of the step's call: the end position ``q`` and the
+    half-step velocity (q - q_prev) / h, written into ``v_half`` (one call: the per-step cost is the calls')."""
+    for k in range(q.shape[0]):
+        v_half[k] = (q[k] - q_prev[k]) / h
+    log_bushings(q, v_half, ref, bushings, log)
+    log_lines(q, v_half, ref, lines, log)
+    log_sliders(q, v_half, ref, sliders, log)
 
 
 @njit(cache=True)
@@ -170,8 +211,8 @@ def elastic_energy_j(
     energy = 0.0
     for k in range(bushings.shape[0]):
         r = bushings[k]
-        xi, yi, _, _ = point_state(q, zero, ref, int(r[R_I]), r[R_IX], r[R_IY])
-        xj, yj, _, _ = point_state(q, zero, ref, int(r[R_J]), r[R_JX], r[R_JY])
+        xi, yi = point_state(q, zero, ref, int(r[R_I]), r[R_IX], r[R_IY])[:2]
+        xj, yj = point_state(q, zero, ref, int(r[R_J]), r[R_JX], r[R_JY])[:2]
         energy += 0.5 * r[R_K] * ((xj - xi) ** 2 + (yj - yi) ** 2)
     for k in range(lines.shape[0]):
         r = lines[k]
@@ -181,7 +222,7 @@ def elastic_energy_j(
     for k in range(sliders.shape[0]):
         r = sliders[k]
         ic, jf = int(r[S_CHASSIS]), int(r[S_FRONT])
-        xa, ya, _, _ = point_state(q, zero, ref, ic, r[S_AX], r[S_AY])
+        xa, ya = point_state(q, zero, ref, ic, r[S_AX], r[S_AY])[:2]
         a = ref[ic, 2] + q[ic + 2] + r[S_PHI]
         c, s = math.cos(a), math.sin(a)
         dx, dy = ref[jf, 0] + q[jf] - xa, ref[jf, 1] + q[jf + 1] - ya
@@ -191,28 +232,15 @@ def elastic_energy_j(
 
 
 def warm_up() -> None:
-    """Compile (or load from numba's cache) the accounting once."""
-    q, ref, power = np.zeros(3), np.zeros((3, 3)), np.zeros(4)
-    bushing_power(q, q, ref, np.zeros((0, N_ROW)), power)
-    line_power(q, q, ref, np.zeros((0, N_ROW)), power)
-    slider_power(q, q, ref, np.zeros((0, N_SLIDER)), power)
-    elastic_energy_j(q, ref, np.zeros((0, N_ROW)), np.zeros((0, N_ROW)), np.zeros((0, N_SLIDER)))
-    load_power(q, np.zeros((0, 5)), power)
-    segment_power(q, 0, np.zeros((1, 7)), 0.01, 0, 4, 5, 6, 0, power)
-    vehicle_power(
-        q,
-        q,
-        ref,
-        np.zeros((0, N_ROW)),
-        np.zeros((0, N_ROW)),
-        np.zeros((0, N_SLIDER)),
-        np.zeros((0, 5)),
-        0,
-        np.zeros((1, 7)),
-        0.01,
-        0,
-        power,
-    )
+    """Compile (or load from numba's cache) the force log's functions once."""
+    from telasto.sim.kernel_base import new_log
+
+    q, ref, log = np.zeros(3), np.zeros((3, 3)), new_log(4)
+    rows, sliders = np.zeros((0, N_ROW)), np.zeros((0, N_SLIDER))
+    log_connectors(q, q, 1.0, ref, rows, rows, sliders, np.zeros(3), log)
+    log_held(np.zeros((0, 5)), 0, np.zeros((1, 7)), 0.01, 0, log)
+    log_points(np.zeros(0, dtype=np.int64), np.zeros((0, 4)), np.zeros(0, dtype=np.int64), log)
+    elastic_energy_j(q, ref, rows, rows, sliders)
 
 
 if __name__ == "__main__":

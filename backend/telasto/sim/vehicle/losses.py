@@ -24,17 +24,24 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.losses import budget_dict
+from telasto.sim.kernel_base import new_log
+from telasto.sim.losses import LossAudit
 from telasto.sim.model import BEARING_FRICTION_ZONE_RAD_S, _bearing_damping
-from telasto.sim.track_element import BearingLoss, TrackElement
+from telasto.sim.track_element import BearingLoss
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle import snow_kernel as sk
-from telasto.sim.vehicle.audit_rows import AuditRows, build_rows, kinetic_and_gravity_j, road_powers, update_loads
+from telasto.sim.vehicle.audit_rows import (
+    ROAD_NAMES,
+    AuditRows,
+    build_rows,
+    kinetic_and_gravity_j,
+    log_capacity,
+    road_forces,
+    update_loads,
+)
 from telasto.sim.vehicle.road import RoadGround
 from telasto.sim.wrapper import TrackWrap, rail_direction
 from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
-
-ROAD_EVERY = 4  # road powers are evaluated in numpy every 4 steps (~2.4 kHz) inside the window
 
 
 def vehicle_bearings(
@@ -81,112 +88,78 @@ def vehicle_bearings(
     return tuple(out)
 
 
-class VehicleAudit:
-    """Per-step integration of the vehicle's absorbed powers and of the motor's work inside ``window`` (s)."""
+class VehicleForces:
+    """The vehicle's own force elements as a logged source of the audit: their slots (``rows.names``), their
+    force log (a record's node is its node's first ODE2 index: ``idx`` is the identity) and how they are
+    logged once per step (``VehicleAudit``)."""
+
+    def __init__(self, model: Any, ref: np.ndarray) -> None:
+        self.model, self.ref = model, ref
+        self.rows: AuditRows = build_rows(model)
+        self.power_names = self.rows.names
+        self.idx = np.arange(ref.shape[0], dtype=np.int64)
+        self.log = new_log(log_capacity(self.rows, len(model.segment_nodes)))
+        self._seg0 = model.mbs.GetNodeODE2Index(model.segment_nodes[0])
+        names = self.rows.names
+        self._snow_slot = names.index("snow:compaction") if "snow:compaction" in names else -1
+        self._road = model.ground if isinstance(model.ground, RoadGround) else None
+        self._road_slots = (0, 0, 0, 0)
+        if self._road is not None:
+            impact, friction, front_impact, front_friction = (names.index(n) for n in ROAD_NAMES)
+            self._road_slots = (impact, friction, front_impact, front_friction)
+        self._snow_state = getattr(model.ground, "_state", np.zeros((1, sk.N_STATE)))
+        self._r_j = 0.5 * model.rig.track_system.track.thickness_m
+        assert (sk.S_A, sk.S_PUSH, sk.S_SHEAR, sk.S_CAPPED) == (0, 4, 5, 6)  # the columns log_held reads
+        self._v_half = np.zeros(ref.shape[0])
+
+    def log_call(self, q: np.ndarray, q_prev: np.ndarray, h: float) -> None:
+        """The forces of the step's call (end position ``q``, half-step velocity (q - q_prev) / h) of the
+        connectors and, on a road, of the contacts (their compiled laws, evaluated again in numpy)."""
+        r = self.rows
+        lk.log_connectors(q, q_prev, h, self.ref, r.bushings, r.lines, r.sliders, self._v_half, self.log)
+        if self._road is not None:
+            lk.log_points(*road_forces(self._road, q, self._v_half, self._road_slots), self.log)
+
+    def log_held(self, aero_n: float) -> None:
+        """The loads the next step holds (the ground, the controller and the recorder have set them)."""
+        update_loads(self.model, self.rows.loads, aero_n)
+        lk.log_held(self.rows.loads, self._seg0, self._snow_state, self._r_j, self._snow_slot, self.log)
+
+
+class VehicleAudit(LossAudit):
+    """``LossAudit``'s end-of-step accounting over the track element's log and the vehicle's own
+    (``VehicleForces``); the motor's torque works on the sprocket's speed relative to the chassis, and the
+    stored energy is the kinetic, gravity and suspension-spring energy (``stored_energy_j``)."""
 
     def __init__(self, model: Any, window: tuple[float, float]) -> None:
-        self.model, self.window = model, window
-        self.element: TrackElement = model.general_contact
-        self.rows: AuditRows = build_rows(model)
         mbs = model.mbs
         n = mbs.systemData.GetODE2Coordinates().shape[0]
-        self.ref = np.zeros((n, 3))
+        self.model, self.ref = model, np.zeros((n, 3))
         for node in [*model.nodes.values(), *model.segment_nodes]:
             i = mbs.GetNodeODE2Index(node)
             self.ref[i] = mbs.GetNode(node)["referenceCoordinates"]
-        self._spr, self._ch = (mbs.GetNodeODE2Index(model.nodes[k]) + 2 for k in ("sprocket", CHASSIS))
-        self._seg0 = mbs.GetNodeODE2Index(model.segment_nodes[0])
-        self.names = [*self.element.power_names, *self.rows.names]
-        self.energy_j = np.zeros(len(self.names))
-        self._own = np.zeros(len(self.rows.names))
-        self._snow_slot = self.rows.names.index("snow:compaction") if "snow:compaction" in self.rows.names else -1
-        self._road = isinstance(model.ground, RoadGround)
-        self._snow_state = getattr(model.ground, "_state", np.zeros((1, sk.N_STATE)))
-        self._r_j = 0.5 * model.rig.track_system.track.thickness_m
-        assert (sk.S_A, sk.S_PUSH, sk.S_SHEAR, sk.S_CAPPED) == (0, 4, 5, 6)  # the columns vehicle_power reads
-        self.motor_j = self.duration_s = 0.0
-        self.stored_j: list[float] = []
-        self._last: tuple[float, float, float] | None = None
-        self._steps = 0
-        self._aero_n = 0.0
-        self._closed = False
+        self.vehicle = VehicleForces(model, self.ref)
+        spr, ch = (mbs.GetNodeODE2Index(model.nodes[k]) + 2 for k in ("sprocket", CHASSIS))
+        super().__init__(model.general_contact, window, spr, np.zeros(n), True, (self.vehicle,))
+        self._chassis_angle = ch
+        self._q_prev = np.zeros(n)
+        self.aero_n = 0.0  # the drag the next step holds (the recorder sets it before ``step``)
 
-    def step(self, mbs: Any, t: float, torque_nm: float, aero_n: float) -> None:
-        """Close the step that ended at ``t`` and open the next (call at the end of every pre-step, after the
-        controller and the ground have set the loads the next step holds; ``aero_n`` the drag it holds).
-        Outside the window nothing is read (the element's sums are dropped when the window opens)."""
-        w0, w1 = self.window
-        if t + 1e-12 < w0 or self._closed:
-            return
-        q = mbs.systemData.GetODE2Coordinates(copy=False)
-        qt = mbs.systemData.GetODE2Coordinates_t(copy=False)
-        angle = float(q[self._spr] - q[self._ch])
-        element, calls = self.element.take_power()
-        if self._last is None:  # the window opens: the element's sums so far are not the window's
-            self.stored_j.append(self.stored_energy_j(q, qt))
-        elif t <= w1 + 1e-12:
-            t0, angle0, torque0 = self._last
-            h = t - t0
-            self.energy_j[: len(element)] += (h / max(calls, 1)) * element
-            self.energy_j[len(element) :] += h * self._own
-            self.motor_j += torque0 * (angle - angle0)
-            self.duration_s += h
-        element[:] = 0.0  # the reader zeroes the element's sums (TrackElement.take_power)
-        if t + 1e-12 >= w1:  # the window's last step has closed (or the run goes on past it)
-            self.stored_j.append(self.stored_energy_j(q, qt))
-            self._closed = True
-            return
-        self._last = (t, angle, torque_nm)
-        self._aero_n = aero_n
-        self._own_power(q, qt)
+    def _omega(self, v: np.ndarray) -> float:
+        return float(v[self._angle] - v[self._chassis_angle])
 
-    def _own_power(self, q: np.ndarray, qt: np.ndarray) -> None:
-        """The vehicle's absorbed powers at the start of the next step, with the loads it will hold."""
-        self._steps += 1
-        road = self._own[self._road_slots()].copy() if self._road else None
-        r = self.rows
-        self._update_loads()
-        lk.vehicle_power(
-            q,
-            qt,
-            self.ref,
-            r.bushings,
-            r.lines,
-            r.sliders,
-            r.loads,
-            self._seg0,
-            self._snow_state,
-            self._r_j,
-            self._snow_slot,
-            self._own,
-        )
-        if self._road:
-            self._own[self._road_slots()] = road if (self._steps - 1) % ROAD_EVERY else self._road_power(q, qt)
+    def _stored_prev_j(self) -> float:
+        return self.stored_energy_j(self._q_prev, self._v_prev)
 
-    def _road_slots(self) -> slice:
-        start = self.rows.names.index("road:impact")
-        return slice(start, start + 4)
+    def _log_closed_call(self, mbs: Any, h: float) -> None:
+        self.vehicle.log_call(mbs.systemData.GetODE2Coordinates(copy=False), self._q_prev, h)
 
-    def _road_power(self, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
-        return road_powers(self.model.ground, q, qt)
-
-    def _update_loads(self) -> None:
-        update_loads(self.model, self.rows.loads, self._aero_n)
+    def _log_next_call(self, mbs: Any) -> None:
+        self._q_prev[:] = mbs.systemData.GetODE2Coordinates(copy=False)
+        self.vehicle.log_held(self.aero_n)
 
     def stored_energy_j(self, q: np.ndarray, qt: np.ndarray) -> float:
         """Kinetic, gravity and suspension-spring energy of the state (J)."""
-        r = self.rows
+        r = self.vehicle.rows
         elastic = lk.elastic_energy_j(np.asarray(q), self.ref, r.bushings, r.lines, r.sliders)
         return kinetic_and_gravity_j(self.model, self.ref, np.asarray(q), np.asarray(qt)) + elastic
-
-    def budget(self) -> dict[str, Any] | None:
-        """Mean powers (W) over the part of the window the run covered; None before the window."""
-        if self.duration_s <= 0.0:
-            return None
-        mechanisms = {n: float(e) / self.duration_s for n, e in zip(self.names, self.energy_j, strict=True)}
-        if len(self.stored_j) == 1:  # the run ended inside the window: its final state
-            sd = self.model.mbs.systemData
-            self.stored_j.append(self.stored_energy_j(sd.GetODE2Coordinates(), sd.GetODE2Coordinates_t()))
-        stored = (self.stored_j[1] - self.stored_j[0]) / self.duration_s if len(self.stored_j) == 2 else 0.0
-        window = (self.window[0], self.window[0] + self.duration_s)
-        return budget_dict(self.motor_j / self.duration_s, mechanisms, stored, window)

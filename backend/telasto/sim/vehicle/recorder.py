@@ -70,8 +70,9 @@ class VehicleRecorder(DivergenceWatch):
         self._springs = {f.name: f for f in model.rig.forces if f.kind == "spring_damper"}
         self._start: dict[str, float] = {}
         self.poses = PoseLog(model)  # segment and body poses at pose_rate_hz (the 3D view)
-        # the loss budget needs the compiled element's power slots (the Exudyn-item formulation has none)
-        compiled = isinstance(model.general_contact, TrackElement)
+        # the loss budget needs the compiled element's force log (the Exudyn-item formulation has none) and
+        # Velocity Verlet (the vehicle's forces are logged at the state of its one force call a step)
+        compiled = isinstance(model.general_contact, TrackElement) and s.integrator == "VelocityVerlet"
         self.audit = VehicleAudit(model, s.window_s) if compiled else None
 
     def pre_step(self, mbs: Any, t: float) -> bool:
@@ -86,8 +87,9 @@ class VehicleRecorder(DivergenceWatch):
             mbs.SetLoadParameter(reaction, "loadVector", [0.0, 0.0, -self._torque])
             self._aero(mbs, float(qt[self._idx[CHASSIS]]))
         self.ground.apply(mbs, t, self.steps)
-        if self.audit is not None:
-            self.audit.step(mbs, t, self._torque, self.aero_n)
+        if self.audit is not None and t >= self.audit.opens_s:  # after the controller and the ground
+            self.audit.aero_n = self.aero_n
+            self.audit.step(mbs, t, self._torque)
         if t + 1e-12 >= self._next_sample:
             self._next_sample += 1.0 / self.model.settings.sample_rate_hz
             return self._sample(mbs, t)
