@@ -1,15 +1,18 @@
 """The loss budget of a run: where the motor's power goes, per mechanism, over the averaging window.
 
-The compiled track element adds, on every force call, the power each of its laws absorbs into named slots
-(``TrackElement.power``: belt bending, longitudinal and shear joint damping, each holder's normal-force and
-friction power, the holders' bearings). Once per step the audit takes the mean over that step's calls and
-integrates it over the step; the motor's work is the drive torque of the step times the sprocket's rotation
-over it (exact for the constant torque the controller holds over a step). Over a window in steady running the
-stored energy (kinetic, elastic, gravity) returns to about the same value, so the parts add up to the motor
-power. The change of the stored energy the model measures over the window is reported as ``stored_change_w``
-(type 1: the bodies' kinetic energy, a run still speeding up stores power there; the full vehicle also its
-gravity and suspension springs, ``sim/vehicle/losses.py``); what neither explains (the belt's and the
-contacts' elastic energy, the integrator's error) is reported as ``remainder_w``, never spread over the parts.
+Velocity Verlet (the default): every force law logs the generalized forces it sets per call into a force log
+(``kernel_base.log_force``; the compiled track element's slots: belt bending, longitudinal and shear joint
+damping, each holder's normal force and friction, the holders' bearings; the full vehicle adds its own
+elements, ``sim/vehicle/losses.py``), and at the end of each step the audit takes each slot's work as the
+integrator does it, h/4 (F(n) + F(n+1)) . (v(n) + v(n+1)) (``audit_kernel.settle_step``), and the motor's the
+same way. RK44: the mean over a step's calls of the power each law reports, times the step. Over a window in
+steady running the stored energy (kinetic, elastic, gravity) returns to about the same value, so the parts
+add up to the motor power. The change of the stored energy the model measures over the window is reported as
+``stored_change_w`` (type 1: the bodies' kinetic energy, a run still speeding up stores power there; the full
+vehicle also its gravity and suspension springs); what neither explains (the belt's and the contacts' elastic
+energy, the conservative forces' trapezoid error) is reported as ``remainder_w``, never spread over the parts.
+A force log that runs out of room makes ``budget`` raise (``ForceLogOverflowError``): dropped records would
+otherwise be missing work.
 
 Summary shape (docs/CONTRACTS.md): ``{"motor_w", "mechanisms_w": {name: W}, "stored_change_w", "remainder_w",
 "remainder_pct", "window_s"}``. Names are ``belt_bending``, ``belt_longitudinal``, ``belt_shear`` and

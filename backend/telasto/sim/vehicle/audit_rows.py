@@ -16,8 +16,7 @@ import numpy as np
 from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
-from telasto.sim.vehicle.profile import NUMPY_OPS
-from telasto.sim.vehicle.road import RoadGround
+from telasto.sim.vehicle.road import RoadLaw
 from telasto.sim.wrapper import rail_direction
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
@@ -221,50 +220,21 @@ def update_loads(model: Any, loads: np.ndarray, aero_n: float) -> None:
     loads[5, lk.LD_FX] = rig.towing_force_n
 
 
-def road_forces(
-    ground: RoadGround, q: np.ndarray, v: np.ndarray, slots: tuple[int, int, int, int]
-) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The road's forces on the touching segments' and the front wheel's contact points at the state (q, v),
-    each split into its normal and its tangential (friction) part: (nodes: first ODE2 index, rows X, Y, arm x,
-    arm y from the node (world), slots) for ``loss_kernel.log_points``; ``slots`` in ``ROAD_NAMES`` order."""
-    n = len(ground.connectors)
-    s0 = ground._seg0
-    poses = ground._reference + q[s0 : s0 + 3 * n].reshape(n, 3)
-    vel = v[s0 : s0 + 3 * n].reshape(n, 3)
-    a = poses[:, 2]
-    arm = ground.r_j * np.column_stack([np.sin(a), -np.cos(a)])
-    v_point = vel[:, :2] + vel[:, 2:3] * np.column_stack([-arm[:, 1], arm[:, 0]])
-    i, radius = ground._front, ground.rig.front.radius_m
-    front_arm = np.array([[0.0, -radius]])
-    front_p = np.array([[ground._front_ref[0] + q[i], ground._front_ref[1] + q[i + 1]]]) + front_arm
-    front_v = np.array([[v[i] + v[i + 2] * radius, v[i + 1]]])
-    track = _split(ground.track_law, poses[:, :2] + arm, v_point, arm)
-    front = _split(ground.front_law, front_p, front_v, front_arm)
-    nodes = np.concatenate([s0 + 3 * np.arange(n), [i]])
-    rows = np.vstack([track, front])  # (n + 1, 2, 4): per point its normal and its tangential part
-    touching = np.any(rows[:, :, :2] != 0.0, axis=(1, 2))
-    parts = np.array([[slots[0], slots[1]]] * n + [[slots[2], slots[3]]], dtype=np.int64)
-    return (
-        np.repeat(nodes[touching], 2).astype(np.int64),
-        rows[touching].reshape(-1, 4),
-        parts[touching].reshape(-1),
-    )
+def road_params(law: RoadLaw) -> np.ndarray:
+    """A road law's parameters in ``loss_kernel.RP_*`` order (its compiled twin ``loss_kernel.road_law``)."""
+    c = law.contact
+    p = [0.0] * lk.N_ROAD
+    p[lk.RP_FLAT_Z], p[lk.RP_OFFSET] = law.surface_z_m + law.offset_m, law.offset_m
+    p[lk.RP_K], p[lk.RP_C], p[lk.RP_DEPTH] = c.stiffness_n_per_m, c.max_damping_ns_per_m, c.penetration_depth_m
+    p[lk.RP_MU_S], p[lk.RP_MU_D] = c.mu_static, c.mu_dynamic
+    p[lk.RP_V_S], p[lk.RP_V_F] = c.stiction_velocity_m_s, c.friction_velocity_m_s
+    return np.array(p)
 
 
-def _split(law: Any, point: np.ndarray, v: np.ndarray, arm: np.ndarray) -> np.ndarray:
-    """(k, 2, 4): the road law's force on contact points moving at ``v``, its normal and its tangential part
-    (X, Y, then the point's arm from its node)."""
-    fx, fz = law.force(point[:, 0], point[:, 1], v[:, 0], v[:, 1], NUMPY_OPS)
-    if law.profile:
-        _, nx, nz, tx, tz = law.frame(point[:, 0], NUMPY_OPS)
-    else:
-        nx, nz, tx, tz = 0.0, 1.0, 1.0, 0.0
-    f_n, f_t = fx * nx + fz * nz, fx * tx + fz * tz
-    out = np.empty((point.shape[0], 2, 4))
-    out[:, 0, 0], out[:, 0, 1] = f_n * nx, f_n * nz
-    out[:, 1, 0], out[:, 1, 1] = f_t * tx, f_t * tz
-    out[:, :, 2:] = arm[:, None, :]
-    return out
+def road_profile(law: RoadLaw) -> tuple[np.ndarray, np.ndarray]:
+    """The law's profile as sorted (x, z) arrays (m); empty: a flat road."""
+    pts = sorted(law.profile)
+    return np.array([x for x, _ in pts], dtype=float), np.array([z for _, z in pts], dtype=float)
 
 
 def log_capacity(rows: AuditRows, n_segments: int) -> int:

@@ -32,6 +32,10 @@ N_SLIDER = 10
 LD_NODE, LD_FX, LD_FY, LD_M, LD_SLOT = range(5)
 # slots of the snow's segment loads, from the first snow slot (see ``log_held``)
 SNOW_NORMAL, SNOW_SHEAR, SNOW_BULLDOZING = range(3)
+# a road law's parameters (``audit_rows.road_params``; ``road.RoadLaw``): flat height (surface + offset),
+# the offset on a profile, k, the IMPACT damping and its depth, mu_s, mu_d, the stiction and friction speeds
+RP_FLAT_Z, RP_OFFSET, RP_K, RP_C, RP_DEPTH, RP_MU_S, RP_MU_D, RP_V_S, RP_V_F = range(9)
+N_ROAD = 9
 
 
 @njit(cache=True)
@@ -168,16 +172,97 @@ def log_held(
             log_generalized(rec_i, rec_f, rs, slot, i, -shear * ca, -shear * sa, -shear * r_j)
 
 
+@njit(cache=True, inline="always")
+def _step01(r: float) -> float:
+    return r * r * (3.0 - 2.0 * r)
+
+
 @njit(cache=True)
-def log_points(
-    nodes: np.ndarray, forces: np.ndarray, slots: np.ndarray, log: tuple[np.ndarray, np.ndarray, np.ndarray]
+def road_law(
+    par: np.ndarray, xs: np.ndarray, zs: np.ndarray, x: float, z: float, vx: float, vz: float
+) -> tuple[float, float, float, float, float]:
+    """``road.RoadLaw.force`` compiled for one point (the same formulas; ``tests/vehicle/test_force_log.py``
+    holds them equal): (normal force, friction force, unit normal x, z) and the penetration (m); the profile
+    (xs ascending, zs) piecewise linear and held at its ends, none: flat."""
+    h, slope = par[RP_FLAT_Z], 0.0
+    if xs.shape[0] > 0:
+        h = zs[0] + par[RP_OFFSET]
+        for k in range(xs.shape[0] - 1):
+            if xs[k + 1] > xs[k]:
+                rate = (zs[k + 1] - zs[k]) / (xs[k + 1] - xs[k])
+                h += rate * (min(max(x, xs[k]), xs[k + 1]) - xs[k])
+                if xs[k] < x <= xs[k + 1]:
+                    slope += rate
+    norm = math.sqrt(1.0 + slope * slope)
+    nx, nz = -slope / norm, 1.0 / norm
+    pen = (h - z) * nz
+    if pen <= 0.0:
+        return 0.0, 0.0, nx, nz, pen
+    ramp = min(max(pen / par[RP_DEPTH], 0.0), 1.0)
+    normal = max(par[RP_K] * pen - par[RP_C] * _step01(ramp) * (vx * nx + vz * nz), 0.0)
+    slip = vx * nz - vz * nx  # along the tangent (nz, -nx)
+    speed, v_s = abs(slip), par[RP_V_S]
+    span = max(par[RP_V_F] - v_s, 1e-9)
+    fade = _step01(min(max((speed - v_s) / span, 0.0), 1.0))
+    mu = par[RP_MU_S] * min(speed / v_s, 1.0) + (par[RP_MU_D] - par[RP_MU_S]) * fade
+    sign = 1.0 if slip > 0.0 else (-1.0 if slip < 0.0 else 0.0)
+    return normal, -sign * mu * normal, nx, nz, pen
+
+
+@njit(cache=True)
+def log_road(
+    q: np.ndarray,
+    v: np.ndarray,
+    seg_ref: np.ndarray,
+    seg0: int,
+    r_j: float,
+    track: np.ndarray,
+    front: np.ndarray,
+    xs: np.ndarray,
+    zs: np.ndarray,
+    front_at: np.ndarray,
+    slots: np.ndarray,
+    log: tuple[np.ndarray, np.ndarray, np.ndarray],
 ) -> None:
-    """Forces at body points: per row of ``forces`` (X, Y, arm x, arm y) on node ``nodes[k]`` (first ODE2
-    index) under ``slots[k]`` (the road contacts, evaluated in numpy: ``audit_rows.road_forces``)."""
+    """The road's forces on the segments' contact points (the outer surface's middle, node + r_j (sin a,
+    -cos a)) and the front wheel's lowest point (``front_at``: its node's ODE2 index, reference x, y, radius),
+    at the state (q, v), normal and friction parts under ``slots`` (``audit_rows.ROAD_NAMES`` order)."""
     rec_i, rec_f, rs = log
-    for k in range(nodes.shape[0]):
-        fx, fy, rx, ry = forces[k, 0], forces[k, 1], forces[k, 2], forces[k, 3]
-        log_generalized(rec_i, rec_f, rs, int(slots[k]), int(nodes[k]), fx, fy, rx * fy - ry * fx)
+    for m in range(seg_ref.shape[0]):
+        i = seg0 + 3 * m
+        a = seg_ref[m, 2] + q[i + 2]
+        rx, ry = r_j * math.sin(a), -r_j * math.cos(a)
+        x, z = seg_ref[m, 0] + q[i] + rx, seg_ref[m, 1] + q[i + 1] + ry
+        normal, friction, nx, nz, pen = road_law(track, xs, zs, x, z, v[i] - v[i + 2] * ry, v[i + 1] + v[i + 2] * rx)
+        if pen > 0.0:
+            _log_road_point(rec_i, rec_f, rs, slots[0], slots[1], i, rx, ry, normal, friction, nx, nz)
+    i, radius = int(front_at[0]), front_at[3]
+    x, z = front_at[1] + q[i], front_at[2] + q[i + 1] - radius
+    normal, friction, nx, nz, pen = road_law(front, xs, zs, x, z, v[i] + v[i + 2] * radius, v[i + 1])
+    if pen > 0.0:
+        _log_road_point(rec_i, rec_f, rs, slots[2], slots[3], i, 0.0, -radius, normal, friction, nx, nz)
+
+
+@njit(cache=True, inline="always")
+def _log_road_point(
+    rec_i: np.ndarray,
+    rec_f: np.ndarray,
+    rs: np.ndarray,
+    slot_n: int,
+    slot_t: int,
+    i: int,
+    rx: float,
+    ry: float,
+    normal: float,
+    friction: float,
+    nx: float,
+    nz: float,
+) -> None:
+    """A road force at arm (rx, ry) from node i: its normal part under ``slot_n``, its friction under ``slot_t``."""
+    fx, fy = normal * nx, normal * nz
+    log_generalized(rec_i, rec_f, rs, slot_n, i, fx, fy, rx * fy - ry * fx)
+    fx, fy = friction * nz, -friction * nx
+    log_generalized(rec_i, rec_f, rs, slot_t, i, fx, fy, rx * fy - ry * fx)
 
 
 @njit(cache=True)
@@ -239,7 +324,8 @@ def warm_up() -> None:
     rows, sliders = np.zeros((0, N_ROW)), np.zeros((0, N_SLIDER))
     log_connectors(q, q, 1.0, ref, rows, rows, sliders, np.zeros(3), log)
     log_held(np.zeros((0, 5)), 0, np.zeros((1, 7)), 0.01, 0, log)
-    log_points(np.zeros(0, dtype=np.int64), np.zeros((0, 4)), np.zeros(0, dtype=np.int64), log)
+    par = np.ones(N_ROAD)
+    log_road(q, q, ref[:1], 0, 0.01, par, par, np.zeros(0), np.zeros(0), np.zeros(4), np.zeros(4, np.int64), log)
     elastic_energy_j(q, ref, rows, rows, sliders)
 
 

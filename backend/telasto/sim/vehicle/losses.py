@@ -1,21 +1,25 @@
 """The loss budget of a full-vehicle run (types 2 and 3): where the motor's power goes over the window.
 
-Sources, all integrated per step inside the window (``sim/losses.py`` for the track element's slots):
-- the compiled track element's slots: belt bending, longitudinal and shear deformation, each holder's normal
-  (impact) and friction power, the wheels' and the sprocket's bearings and the tensioner (``BearingLoss``
+``VehicleAudit`` is the type-1 ``LossAudit`` (``sim/losses.py``) over two force logs, settled at the end of
+every step inside the window with Velocity Verlet's discrete work h/4 (F(n) + F(n+1)) . (v(n) + v(n+1)):
+- the compiled track element's log: belt bending, longitudinal and shear deformation, each holder's normal
+  (impact) and friction force, the wheels' and the sprocket's bearings and the tensioner (``BearingLoss``
   rows, anchored on the bodies that carry them);
-- the vehicle's own elements (``loss_kernel.py``): the linkage's revolute bushings, the suspension dampers
-  (``<name>`` of the rear spring-dampers, ``front_damper``), the stops, and the held loads: the snow on the
+- the vehicle's own log (``VehicleForces``, ``loss_kernel.py``): the connectors' dissipative forces at the
+  state of the step's force call (end position, half-step velocity): the linkage's revolute bushings, the
+  suspension dampers (``<name>`` of the rear spring-dampers, ``front_damper``), the stops; on a hard road the
+  road contacts (``road:impact``, ``road:friction``, ``front_wheels:impact``, ``front_wheels:friction``:
+  their law evaluated again in numpy); and the held loads as they are set for the next call: the snow on the
   segments (``snow:compaction`` the pressure force, ``snow:shear`` the belt slipping over the snow,
   ``snow:bulldozing`` where the grouser cap held the shear), the skis (``skis:compaction``,
   ``skis:friction``, ``skis:normal``), the belly, the aerodynamic drag (``aero``) and the tow rope
-  (``towing``: the drawbar work); on a hard road the road contacts (``road:impact``, ``road:friction``,
-  ``front_wheels:impact``, ``front_wheels:friction``; evaluated every ``ROAD_EVERY`` steps, numpy);
-- the change of the energy stored in the system over the window (the budget's ``stored_change_w``: kinetic
-  and gravity energy of every body and segment, elastic energy of the linkage's springs and bushings), so that
-  the budget closes in a window that is not exactly periodic. Not stored: the belt's joints, the contacts'
-  springs and the snow's elastic rebound (their change over a steady window is part of the remainder).
-The motor's work: the drive torque of each step times the sprocket's rotation relative to the chassis.
+  (``towing``: the drawbar work).
+The motor's work: the drive torque of each call times the sprocket's speed relative to the chassis, the same
+way. The change of the energy stored in the system over the window (the budget's ``stored_change_w``: kinetic
+and gravity energy of every body and segment, elastic energy of the linkage's springs and bushings) closes
+the budget in a window that is not periodic. Not stored: the belt's joints, the contacts' springs and the
+snow's elastic rebound (their change over the window is part of the remainder, with the trapezoid error of
+the conservative forces). RK44 runs have no budget (the connectors' call state is Velocity Verlet's).
 """
 
 from __future__ import annotations
@@ -36,7 +40,8 @@ from telasto.sim.vehicle.audit_rows import (
     build_rows,
     kinetic_and_gravity_j,
     log_capacity,
-    road_forces,
+    road_params,
+    road_profile,
     update_loads,
 )
 from telasto.sim.vehicle.road import RoadGround
@@ -103,10 +108,13 @@ class VehicleForces:
         names = self.rows.names
         self._snow_slot = names.index("snow:compaction") if "snow:compaction" in names else -1
         self._road = model.ground if isinstance(model.ground, RoadGround) else None
-        self._road_slots = (0, 0, 0, 0)
         if self._road is not None:
-            impact, friction, front_impact, front_friction = (names.index(n) for n in ROAD_NAMES)
-            self._road_slots = (impact, friction, front_impact, front_friction)
+            g = self._road
+            self._road_slots = np.array([names.index(n) for n in ROAD_NAMES], dtype=np.int64)
+            self._road_laws = (road_params(g.track_law), road_params(g.front_law), *road_profile(g.track_law))
+            front = (g._front, g._front_ref[0], g._front_ref[1], g.rig.front.radius_m)
+            self._road_front = np.array(front, dtype=float)
+            self._seg_ref = np.ascontiguousarray(g._reference, dtype=float)
         self._snow_state = getattr(model.ground, "_state", np.zeros((1, sk.N_STATE)))
         self._r_j = 0.5 * model.rig.track_system.track.thickness_m
         assert (sk.S_A, sk.S_PUSH, sk.S_SHEAR, sk.S_CAPPED) == (0, 4, 5, 6)  # the columns log_held reads
@@ -114,11 +122,14 @@ class VehicleForces:
 
     def log_call(self, q: np.ndarray, q_prev: np.ndarray, h: float) -> None:
         """The forces of the step's call (end position ``q``, half-step velocity (q - q_prev) / h) of the
-        connectors and, on a road, of the contacts (their compiled laws, evaluated again in numpy)."""
+        connectors and, on a road, of the contacts (their law's compiled twin, ``loss_kernel.road_law``)."""
         r = self.rows
         lk.log_connectors(q, q_prev, h, self.ref, r.bushings, r.lines, r.sliders, self._v_half, self.log)
         if self._road is not None:
-            lk.log_points(*road_forces(self._road, q, self._v_half, self._road_slots), self.log)
+            track, front, xs, zs = self._road_laws
+            seg0, r_j = self._seg0, self._r_j
+            args = (self._seg_ref, seg0, r_j, track, front, xs, zs, self._road_front, self._road_slots, self.log)
+            lk.log_road(q, self._v_half, *args)
 
     def log_held(self, aero_n: float) -> None:
         """The loads the next step holds (the ground, the controller and the recorder have set them)."""
