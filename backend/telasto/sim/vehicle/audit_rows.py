@@ -1,5 +1,5 @@
-"""The vehicle's force elements as rows of the loss kernel (``loss_kernel.py``), the held loads it reads, the
-road's powers and the kinetic and gravity energy (the loss budget, ``losses.py``).
+"""The vehicle's force elements as rows of the loss kernel (``loss_kernel.py``), the held loads it logs, the
+road's forces and the kinetic and gravity energy (the loss budget, ``losses.py``).
 
 Body frames: a body's local point is its nominal hardpoint minus its nominal cm (nominal angle 0; the node's
 reference angle is the start pitch). Values repeat the ones ``model.py`` gives the connectors, from the same
@@ -16,8 +16,7 @@ import numpy as np
 from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
-from telasto.sim.vehicle.profile import NUMPY_OPS
-from telasto.sim.vehicle.road import RoadGround
+from telasto.sim.vehicle.road import RoadLaw
 from telasto.sim.wrapper import rail_direction
 from telasto.sim_contract.vehicle_rig import CHASSIS, SoftSoil, VehicleRig
 
@@ -92,7 +91,7 @@ def _line_rows(rig: VehicleRig, row: _RowMaker) -> list[list[float]]:
                 f.i_at,
                 f.body_j,
                 f.j_at,
-                f.damping_ns_per_m,
+                f.damping_ns_per_m if damper else 0.0,  # the straps have no damper (``model._add_link_forces``)
                 f.name if damper else "stops",
                 f.stiffness_n_per_m,
                 f.free_length_m,
@@ -221,34 +220,29 @@ def update_loads(model: Any, loads: np.ndarray, aero_n: float) -> None:
     loads[5, lk.LD_FX] = rig.towing_force_n
 
 
-def road_powers(ground: RoadGround, q: np.ndarray, qt: np.ndarray) -> np.ndarray:
-    """(track impact, track friction, front impact, front friction) power (W) the road takes, ``ROAD_NAMES``."""
-    n = len(ground.connectors)
-    s0 = ground._seg0
-    poses = ground._reference + q[s0 : s0 + 3 * n].reshape(n, 3)
-    vel = qt[s0 : s0 + 3 * n].reshape(n, 3)
-    a = poses[:, 2]
-    outward = np.column_stack([np.sin(a), -np.cos(a)])
-    point = poses[:, :2] + ground.r_j * outward
-    v = vel[:, :2] + vel[:, 2:3] * ground.r_j * np.column_stack([-outward[:, 1], outward[:, 0]])
-    track = _split(ground.track_law, point, v)
-    i, radius = ground._front, ground.rig.front.radius_m
-    p = np.array([[ground._front_ref[0] + q[i], ground._front_ref[1] + q[i + 1] - radius]])
-    vf = np.array([[qt[i] + qt[i + 2] * radius, qt[i + 1]]])
-    front = _split(ground.front_law, p, vf)
-    return np.array([*track, *front])
+def road_params(law: RoadLaw) -> np.ndarray:
+    """A road law's parameters in ``loss_kernel.RP_*`` order (its compiled twin ``loss_kernel.road_law``)."""
+    c = law.contact
+    p = [0.0] * lk.N_ROAD
+    p[lk.RP_FLAT_Z], p[lk.RP_OFFSET] = law.surface_z_m + law.offset_m, law.offset_m
+    p[lk.RP_K], p[lk.RP_C], p[lk.RP_DEPTH] = c.stiffness_n_per_m, c.max_damping_ns_per_m, c.penetration_depth_m
+    p[lk.RP_MU_S], p[lk.RP_MU_D] = c.mu_static, c.mu_dynamic
+    p[lk.RP_V_S], p[lk.RP_V_F] = c.stiction_velocity_m_s, c.friction_velocity_m_s
+    return np.array(p)
 
 
-def _split(law: Any, point: np.ndarray, v: np.ndarray) -> tuple[float, float]:
-    """(normal, friction) power the road law takes from contact points moving at ``v``: -F_n v_n, -F_t v_t."""
-    fx, fz = law.force(point[:, 0], point[:, 1], v[:, 0], v[:, 1], NUMPY_OPS)
-    if law.profile:
-        _, nx, nz, tx, tz = law.frame(point[:, 0], NUMPY_OPS)
-    else:
-        nx, nz, tx, tz = 0.0, 1.0, 1.0, 0.0
-    f_n, f_t = fx * nx + fz * nz, fx * tx + fz * tz
-    v_n, v_t = v[:, 0] * nx + v[:, 1] * nz, v[:, 0] * tx + v[:, 1] * tz
-    return float(-np.sum(f_n * v_n)), float(-np.sum(f_t * v_t))
+def road_profile(law: RoadLaw) -> tuple[np.ndarray, np.ndarray]:
+    """The law's profile as sorted (x, z) arrays (m); empty: a flat road."""
+    pts = sorted(law.profile)
+    return np.array([x for x, _ in pts], dtype=float), np.array([z for _, z in pts], dtype=float)
+
+
+def log_capacity(rows: AuditRows, n_segments: int) -> int:
+    """Records one call of the vehicle's force log can hold at most: two per connector row, one per load row,
+    two per segment (the snow's pressure and shear, or the road's normal and friction force) and two for the
+    front wheel on a road. Exact: the log cannot overflow."""
+    connectors = rows.bushings.shape[0] + rows.lines.shape[0] + rows.sliders.shape[0]
+    return 2 * connectors + rows.loads.shape[0] + 2 * (n_segments + 1)
 
 
 def kinetic_and_gravity_j(model: Any, ref: np.ndarray, q: np.ndarray, qt: np.ndarray) -> float:
