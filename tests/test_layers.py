@@ -2,8 +2,9 @@
 
 Every ``import`` and ``from ... import`` in the two import packages is read with ``ast`` (lazy imports inside
 functions included, ``TYPE_CHECKING`` blocks too: a type is a dependency). A rule says which packages a layer
-must not import. ``KNOWN`` lists the violations the code has today, each with its way out; the check fails when
-a new violation appears and also when a known one is gone (so the list only shrinks).
+must not import; a face (``FACES``) says what of another package a layer may import, nothing else of it.
+``KNOWN`` lists the violations the code has today, each with its way out; the check fails when a new violation
+appears and also when a known one is gone (so the list only shrinks).
 """
 
 from __future__ import annotations
@@ -80,12 +81,21 @@ RULES: dict[str, tuple[str, ...]] = {
     },
 }
 
-# (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
-KNOWN: dict[tuple[str, str], str] = {
-    ("telasto_jobs.__main__", "telasto.cli"): "python -m telasto_jobs delegates to `telasto worker`: keep or drop",
-    ("telasto_jobs.resolve", "telasto.library"): "the assembly resolver is injected by telasto, as the runner",
-    ("telasto_jobs.runner", "telasto.sim"): "the simulation runner is injected by telasto (issue 19, item 4)",
+# (layer, package) -> the only modules of ``package`` the layer may import (and their parents, e.g. the bare
+# ``from telasto_jobs import interface``). The queue is a layer with one face; what it needs of telasto is
+# telasto's foundation, and what it cannot know (the solver, the design library) telasto injects
+# (``telasto.jobs_glue``: the runner and the resolver).
+FOUNDATION = ("telasto.config", "telasto.errors", "telasto.db", "telasto.auth.access", "telasto.sim_contract")
+FACES: dict[tuple[str, str], tuple[str, ...]] = {
+    # the backend imports only telasto_jobs.interface
+    ("telasto", "telasto_jobs"): ("telasto_jobs.interface",),
+    # telasto_jobs imports no telasto but its foundation (the job tables share telasto's metadata, the scope is
+    # telasto's access model, the settings are the simulation's contract) and the version
+    ("telasto_jobs", "telasto"): (*FOUNDATION, "telasto.__version__"),
 }
+
+# (importing module, imported prefix) found today, and the way out (docs/architecture.md, issue 19)
+KNOWN: dict[tuple[str, str], str] = {}
 
 
 def module_name(package: str, path: Path) -> str:
@@ -116,16 +126,25 @@ def under(name: str, prefix: str) -> bool:
     return name == prefix or name.startswith(prefix + ".")
 
 
+def through_face(name: str, face: tuple[str, ...]) -> bool:
+    """``name`` is one of the face's modules, inside one, or a package above one (imported on the way)."""
+    return any(under(name, allowed) or under(allowed, name) for allowed in face)
+
+
 def violations() -> set[tuple[str, str]]:
     found: set[tuple[str, str]] = set()
     for package, root in PACKAGES.items():
         for path in sorted(root.rglob("*.py")):
             module = module_name(package, path)
+            names = imports_of(path, module)
             for layer, forbidden in RULES.items():
-                if not under(module, layer):
-                    continue
-                for name in imports_of(path, module):
-                    found.update((module, prefix) for prefix in forbidden if under(name, prefix))
+                if under(module, layer):
+                    found.update((module, prefix) for name in names for prefix in forbidden if under(name, prefix))
+            for (layer, other), face in FACES.items():
+                if under(module, layer):
+                    found.update(
+                        (module, name) for name in names if under(name, other) and not through_face(name, face)
+                    )
     return found
 
 

@@ -16,7 +16,7 @@ from telasto.config import Settings
 from telasto_jobs.db import ProcessLocalSessions
 from telasto_jobs.queue import make_queue
 from telasto_jobs.reaper import ReaperThread
-from telasto_jobs.runner import Runner, simulate_runner
+from telasto_jobs.runner import Runner
 from telasto_jobs.worker import WorkerConfig, execute_job
 
 LOG = logging.getLogger("telasto.jobs.consumer")
@@ -46,8 +46,8 @@ def lower_priority(increment: int) -> int:
     return niceness
 
 
-def run_worker(settings: Settings, options: WorkerOptions, runner: Runner = simulate_runner) -> None:
-    """Consume jobs until SIGINT (finish the running jobs first) or SIGTERM (stop now; leases expire)."""
+def run_worker(settings: Settings, options: WorkerOptions, runner: Runner) -> None:
+    """Run jobs with ``runner`` until SIGINT (finish the running jobs first) or SIGTERM (stop now; leases expire)."""
     sessions = ProcessLocalSessions(settings.resolved_database_url)
     config = WorkerConfig(lease_s=options.lease_s, heartbeat_s=options.heartbeat_s, max_wall_s=settings.max_wall_time_s)
     handler = partial(execute_job, sessions=sessions, runner=runner, config=config)

@@ -1,6 +1,10 @@
-"""The job queue as the rest of telasto sees it: submit, cancel, look up, list, stream, download.
+"""The job queue as the rest of telasto sees it: submit, cancel, look up, list, stream, download; run workers.
 
-Nothing outside ``telasto_jobs`` touches huey or the job tables; the API router and the CLI call these.
+This is the layer's one face: telasto imports nothing else of ``telasto_jobs`` (tests/test_layers.py), so the
+schemas, errors, queue, database helpers and worker entry points it needs are re-exported here. Nothing outside
+``telasto_jobs`` touches huey or the job tables; the API router and the CLI call these. What the queue cannot
+know is injected by telasto: the ``Resolver`` of ``submit`` and the ``Runner`` of the workers
+(``telasto.jobs_glue``).
 Access follows the session's ``telasto.auth.access.Scope``: a job of a project the principal cannot read does
 not exist (404); submitting and cancelling need the ``run`` action of the project.
 """
@@ -20,30 +24,67 @@ from telasto.config import Settings, get_settings
 from telasto.db.models_jobs import FINAL_STATES, JOB_STATES, Job, JobEvent
 
 from telasto_jobs import repository
-from telasto_jobs.db import as_utc, utcnow
+from telasto_jobs.consumer import WorkerOptions, lower_priority, run_worker
+from telasto_jobs.db import as_utc, make_jobs_engine, make_session_factory, utcnow
+from telasto_jobs.embedded import EmbeddedHandle, worker_environment
+from telasto_jobs.embedded import start as start_embedded
 from telasto_jobs.errors import JobConflictError, JobError, JobInputError, JobNotFoundError
 from telasto_jobs.queue import JobQueue, make_queue
-from telasto_jobs.resolve import Resolver, library_resolver
-from telasto_jobs.runner import SettingsBuilder, build_sim_settings
-from telasto_jobs.schemas import JobCreate, JobPublic
+from telasto_jobs.resolve import ResolvedRun, Resolver
+from telasto_jobs.runner import ProgressCallback, Runner, SettingsBuilder, build_rig, build_sim_settings, load_callable
+from telasto_jobs.schemas import JobCreate, JobEventPublic, JobList, JobPublic, JobState
 from telasto_jobs.storage import LocalResultStore, ResultKind, ResultStore, load_result, parquet_to_csv
 from telasto_jobs.versions import exudyn_version, telasto_version
+from telasto_jobs.worker import WorkerConfig, execute_job
 
 __all__ = [
-    "JobError",
-    "JobForbiddenError",
-    "JobQueue",
-    "Resolver",
+    # the queue's operations (below)
     "cancel",
+    "check_end_time",
     "default_store",
     "events_after",
     "get",
-    "library_resolver",
     "list_jobs",
-    "make_queue",
     "result_bytes",
+    "runnable_project",
+    "stream_batch",
     "submit",
     "to_public",
+    "validate_sim_settings",
+    # errors, schemas and the queue handle
+    "JobConflictError",
+    "JobError",
+    "JobForbiddenError",
+    "JobInputError",
+    "JobNotFoundError",
+    "JobCreate",
+    "JobEventPublic",
+    "JobList",
+    "JobPublic",
+    "JobState",
+    "JobQueue",
+    "make_queue",
+    "as_utc",
+    "utcnow",
+    "make_jobs_engine",
+    "make_session_factory",
+    # what telasto injects, and the rigs and settings a job stores
+    "ProgressCallback",
+    "ResolvedRun",
+    "Resolver",
+    "Runner",
+    "build_rig",
+    "build_sim_settings",
+    "load_callable",
+    # the workers: one step, the consumer process, the embedded server's worker
+    "WorkerConfig",
+    "execute_job",
+    "WorkerOptions",
+    "lower_priority",
+    "run_worker",
+    "EmbeddedHandle",
+    "start_embedded",
+    "worker_environment",
 ]
 
 
@@ -101,11 +142,14 @@ def submit(
     user: str,
     *,
     queue: JobQueue | None = None,
-    resolver: Resolver = library_resolver,
+    resolver: Resolver,
     settings_builder: SettingsBuilder = build_sim_settings,
     max_end_time_s: float | None = None,
 ) -> Job:
     """Store the job (with everything that makes it reproducible) and enqueue it; commits.
+
+    ``resolver`` turns the request's assembly into the rig the job stores (telasto's is
+    ``telasto.jobs_glue.library_resolver``).
 
     With ``request.reuse`` an identical earlier run (same assembly hash and settings) is reused: the new
     job is born ``succeeded`` and points at the original through ``reused_from``.

@@ -1,7 +1,8 @@
-"""Turning "assembly NAME, revision R" into what a job stores: the resolved rig, the revision and its hash.
+"""What a job stores of its assembly: the resolved rig, the revision and its hash; and who resolves it.
 
-The rig is stored in the job row, so a worker needs neither the design library nor its tables and the run
-stays reproducible even after the assembly changes.
+A ``Resolver`` turns "assembly NAME, revision R" into a ``ResolvedRun``. The queue does not know the design
+library: telasto injects its resolver (``telasto.jobs_glue.library_resolver``) into ``interface.submit``.
+The rig is stored in the job row, so a worker needs neither the design library nor its tables.
 """
 
 from __future__ import annotations
@@ -12,8 +13,6 @@ from typing import Any
 
 from sqlalchemy.orm import Session
 
-from telasto_jobs.errors import JobInputError, JobNotFoundError
-
 
 @dataclass(frozen=True)
 class ResolvedRun:
@@ -23,18 +22,3 @@ class ResolvedRun:
 
 
 Resolver = Callable[[Session, str, "int | None"], ResolvedRun]
-
-
-def library_resolver(session: Session, assembly: str, revision: int | None) -> ResolvedRun:
-    """Resolve through ``telasto.library.service`` (latest revision when ``revision`` is None)."""
-    import telasto.library.service as service
-    from telasto.library.errors import LibraryError, NotFoundError
-
-    try:
-        row = service.get_revision(session, "assemblies", assembly, revision)
-        rig = service.load_rig(session, assembly, row.revision, vehicle=True)  # type 2/3: the full vehicle
-    except NotFoundError as exc:
-        raise JobNotFoundError(f"assembly {assembly!r}: {exc}") from exc
-    except (LibraryError, ValueError) as exc:  # the design cannot be built: the user's input, not a crash
-        raise JobInputError("assembly", f"{assembly!r} cannot be simulated: {exc}") from exc
-    return ResolvedRun(rig=rig.model_dump(mode="json"), revision=int(row.revision), assembly_hash=row.content_hash)

@@ -1,4 +1,4 @@
-"""What a worker runs: by default ``telasto.sim.run.simulate``; any callable with its signature can stand in.
+"""What a worker runs: a ``Runner`` injected by telasto (``telasto.jobs_glue.simulate_runner``) or a stand-in.
 
 The protocols below restate the simulation contract (docs/CONTRACTS.md, "sim") as far as the queue needs it;
 settings and rigs are built with the contract itself (``telasto.sim_contract``: no solver needed).
@@ -35,17 +35,6 @@ ProgressCallback = Callable[[Any], "bool | None"]
 Runner = Callable[[Any, Any, ProgressCallback], Any]
 SettingsBuilder = Callable[[dict[str, Any]], Any]
 RigBuilder = Callable[[dict[str, Any]], Any]
-
-
-def simulate_runner(rig: Any, settings: Any, on_progress: ProgressCallback) -> Any:
-    """The real simulation (imported lazily: Exudyn is only needed where jobs actually run)."""
-    from telasto.sim.run import simulate
-
-    if isinstance(rig, VehicleRig):  # type 2/3: the full vehicle (docs/vehicle.md)
-        from telasto.sim.vehicle.run import simulate_vehicle
-
-        return simulate_vehicle(rig, settings, on_progress)
-    return simulate(rig, settings, on_progress)
 
 
 def build_sim_settings(settings: dict[str, Any]) -> Any:

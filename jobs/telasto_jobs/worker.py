@@ -23,14 +23,7 @@ from telasto.db.session import database_unavailable, write_refused
 from telasto_jobs import repository
 from telasto_jobs.db import SessionFactory
 from telasto_jobs.repository import Outcome
-from telasto_jobs.runner import (
-    RigBuilder,
-    Runner,
-    SettingsBuilder,
-    build_rig,
-    build_sim_settings,
-    simulate_runner,
-)
+from telasto_jobs.runner import RigBuilder, Runner, SettingsBuilder, build_rig, build_sim_settings
 from telasto_jobs.storage import encode_poses, encode_series
 from telasto_jobs.streaming import ProgressPublisher
 from telasto_jobs.versions import exudyn_version
@@ -114,12 +107,14 @@ class LeaseKeeper(threading.Thread):
 def execute_job(
     job_id: int,
     sessions: SessionFactory,
-    runner: Runner = simulate_runner,
+    runner: Runner,
     config: WorkerConfig | None = None,
     settings_builder: SettingsBuilder = build_sim_settings,
     rig_builder: RigBuilder = build_rig,
 ) -> str | None:
-    """Run job ``job_id`` if it can be claimed; returns its final state, ``"lost"`` or None (not claimed)."""
+    """Run job ``job_id`` with ``runner`` if it can be claimed; returns its final state, ``"lost"`` or None.
+
+    None: not claimed. The runner is injected (``telasto.jobs_glue.simulate_runner``, or a stand-in)."""
     base = config or WorkerConfig()
     # A fresh owner per execution: two threads of one process must never share a lease.
     config = replace(base, owner=f"{base.owner or default_owner()}:{uuid.uuid4().hex[:6]}")

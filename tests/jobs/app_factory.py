@@ -10,7 +10,8 @@ from typing import Any
 
 from fastapi import FastAPI
 from telasto.api.app import create_app
-from telasto_jobs.resolve import ResolvedRun, library_resolver
+from telasto.jobs_glue import library_resolver
+from telasto_jobs.resolve import ResolvedRun
 
 from .rigs import KNOWN_ASSEMBLIES, fake_resolver
 

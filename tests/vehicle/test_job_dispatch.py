@@ -9,7 +9,8 @@ from telasto.sim_contract.settings import SimSettings
 
 
 def test_a_type2_job_runs_to_a_storable_result() -> None:
-    from telasto_jobs.runner import build_rig, build_sim_settings, simulate_runner
+    from telasto.jobs_glue import simulate_runner
+    from telasto_jobs.runner import build_rig, build_sim_settings
     from telasto_jobs.storage import encode_poses, encode_series
 
     rig = build_rig(seed_vehicle_rig().model_dump(mode="json"))

@@ -54,9 +54,9 @@ def _prepare_database(settings: Settings) -> None:
 
 def _start_embedded_services(app: FastAPI, settings: Settings, stack: AsyncExitStack) -> None:
     """The job reaper always; in embedded mode also a worker; and the viser view. All stop with the server."""
-    from telasto_jobs import embedded
+    import telasto_jobs.interface as job_queue
 
-    jobs_handle: Any = embedded.start(settings)  # starts the worker only when settings.embedded_worker
+    jobs_handle: Any = job_queue.start_embedded(settings)  # starts the worker only when settings.embedded_worker
     stack.callback(jobs_handle.stop)
     if settings.viewer_enabled:
         from telasto.viewer import server as viewer_server

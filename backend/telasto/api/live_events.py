@@ -21,7 +21,7 @@ from typing import Any
 
 import telasto_jobs.interface as interface
 from sqlalchemy.orm import Session
-from telasto_jobs.errors import JobNotFoundError
+from telasto_jobs.interface import JobNotFoundError
 
 from telasto.auth.access import READ, scope_of
 

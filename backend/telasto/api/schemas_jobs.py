@@ -11,8 +11,8 @@ from __future__ import annotations
 from typing import Any
 
 from pydantic import Field, FiniteFloat, field_validator
-from telasto_jobs.schemas import JobCreate as QueueJobCreate
-from telasto_jobs.schemas import JobEventPublic, JobList, JobPublic, JobState
+from telasto_jobs.interface import JobCreate as QueueJobCreate
+from telasto_jobs.interface import JobEventPublic, JobList, JobPublic, JobState
 
 from telasto.library.specs.common import RevisionNumber, require_finite_values
 

@@ -77,10 +77,10 @@ def _register_run(sub: Any) -> None:
 
 
 def cmd_worker(args: argparse.Namespace) -> int:
-    from telasto_jobs.consumer import WorkerOptions, lower_priority, run_worker
-    from telasto_jobs.runner import load_callable, simulate_runner
+    from telasto_jobs.interface import WorkerOptions, load_callable, lower_priority, run_worker
 
     from telasto.cli import worker_health
+    from telasto.jobs_glue import simulate_runner
 
     if args.health:
         return worker_health.check(args.heartbeat_file, args.max_age)
@@ -134,7 +134,7 @@ def _parse_solver(pairs: list[str]) -> dict[str, Any] | None:
 def _job_requests(args: argparse.Namespace) -> list[dict[str, Any]]:
     """One validated run request per speed (or one for the schedule), as the API's JSON body."""
     from pydantic import ValidationError
-    from telasto_jobs.schemas import JobCreate
+    from telasto_jobs.interface import JobCreate
 
     fields: dict[str, Any] = dict(
         assembly=args.assembly,

@@ -31,7 +31,7 @@ def prepared_url() -> str:
 
 
 def job_sessions() -> sessionmaker[Session]:
-    from telasto_jobs.db import make_session_factory
+    from telasto_jobs.interface import make_session_factory
 
     return make_session_factory(prepared_url())
 
@@ -62,7 +62,7 @@ def _bind_project(session: Session, project: str) -> None:
 @contextmanager
 def _service_errors() -> Iterator[None]:
     """Library, queue and study refusals as CLI errors naming the field."""
-    from telasto_jobs.errors import JobError
+    from telasto_jobs.interface import JobError
 
     from telasto.errors import describe
     from telasto.library.errors import LibraryError
@@ -107,10 +107,13 @@ class LocalBackend:
 
     def submit_job(self, request: dict[str, Any]) -> dict[str, Any]:
         from telasto_jobs import interface
-        from telasto_jobs.schemas import JobCreate
+        from telasto_jobs.interface import JobCreate
+
+        from telasto.jobs_glue import library_resolver
 
         with self.sessions()() as session, _service_errors():
-            return _job_json(interface.submit(session, JobCreate(**request), LOCAL_JOB_USER))
+            job = interface.submit(session, JobCreate(**request), LOCAL_JOB_USER, resolver=library_resolver)
+            return _job_json(job)
 
     def get_job(self, job_id: int) -> dict[str, Any]:
         from telasto_jobs import interface
@@ -132,9 +135,11 @@ class LocalBackend:
             return _job_json(interface.cancel(session, job_id, LOCAL_JOB_USER))
 
     def run_inline(self, job_id: int) -> None:
-        from telasto_jobs.worker import execute_job
+        from telasto_jobs.interface import execute_job
 
-        execute_job(job_id, self.sessions())
+        from telasto.jobs_glue import simulate_runner
+
+        execute_job(job_id, self.sessions(), simulate_runner)
 
     def list_specs(self, kind: str, q: str | None, template: str | None, project: str | None) -> dict[str, Any]:
         from telasto.api.routers.library import public

@@ -82,7 +82,7 @@ def _register_measured(sub: Any) -> None:
 @contextmanager
 def _session(prepare: bool = True) -> Iterator[Any]:
     """A session on the configured database; ``prepare`` migrates and seeds it first (as the server does)."""
-    from telasto_jobs.db import make_session_factory
+    from telasto_jobs.interface import make_session_factory
 
     from telasto.cli.local_backend import prepared_url
     from telasto.config import get_settings
@@ -168,7 +168,7 @@ def _workers(count: int) -> Iterator[None]:
     import signal
     import subprocess
 
-    from telasto_jobs.embedded import worker_environment
+    from telasto_jobs.interface import worker_environment
 
     from telasto.config import get_settings
 

@@ -96,7 +96,7 @@ class Heartbeat:
         self._process: subprocess.Popen[bytes] | None = None
 
     def __enter__(self) -> Heartbeat:
-        from telasto_jobs.embedded import worker_environment
+        from telasto_jobs.interface import worker_environment
 
         pid, beat = str(os.getpid()), str(self.beat_s)
         command = [sys.executable, "-m", "telasto.cli.worker_health", pid, str(self.path), beat]
@@ -119,8 +119,7 @@ class Heartbeat:
 def beat_while_alive(worker_pid: int, path: Path, beat_s: float) -> None:
     """Rewrite the heartbeat while ``worker_pid`` lives and the settings' database and queue answer."""
     from sqlalchemy import text
-    from telasto_jobs.db import make_jobs_engine
-    from telasto_jobs.queue import make_queue
+    from telasto_jobs.interface import make_jobs_engine, make_queue
 
     from telasto.config import get_settings
 

@@ -18,13 +18,11 @@ from typing import Any
 import telasto_jobs.interface as interface
 from sqlalchemy import func, select
 from sqlalchemy.orm import Session
-from telasto_jobs.errors import JobError
-from telasto_jobs.interface import check_end_time, runnable_project
-from telasto_jobs.queue import JobQueue
-from telasto_jobs.schemas import JobCreate
+from telasto_jobs.interface import JobCreate, JobError, JobQueue, check_end_time, runnable_project
 
 from telasto.auth.access import RUN, bind_scope, scope_of
 from telasto.db.models_studies import Study, StudyRun, StudyVariant
+from telasto.jobs_glue import library_resolver
 from telasto.studies import bridge
 from telasto.studies.errors import (
     StudyConfirmError,
@@ -128,8 +126,6 @@ def _check_runnable(
     limits: StudyLimits,
 ) -> None:
     """Refuse before queuing when a variant cannot be resolved into a rig or the job settings are invalid."""
-    from telasto_jobs.resolve import library_resolver
-
     try:
         check_end_time(settings.end_time_s, limits.max_end_time_s)
     except JobError as exc:
@@ -151,7 +147,7 @@ def _check_wrap(rig_data: dict[str, Any]) -> None:
     """The track must wrap the variant's wheels (the worker would fail on it otherwise); ValueError if not.
 
     A full-vehicle rig (type 2/3) wraps its track system, as the worker does."""
-    from telasto_jobs.runner import build_rig
+    from telasto_jobs.interface import build_rig
 
     from telasto.sim.wrapper import wrap_track
     from telasto.sim_contract.vehicle_rig import VehicleRig
@@ -180,9 +176,8 @@ def _submit(
             row = _variant_row(study, plan, position + offset)
             session.flush()
             for speed in speeds:
-                job = interface.submit(
-                    session, job_request(plan.assembly, plan.revision, speed, settings), user, queue=queue
-                )
+                request = job_request(plan.assembly, plan.revision, speed, settings)
+                job = interface.submit(session, request, user, queue=queue, resolver=library_resolver)
                 submitted.append(job.id)
                 session.add(StudyRun(study_id=study.id, variant_id=row.id, speed_kmh=float(speed), job_id=job.id))
         session.commit()
@@ -347,9 +342,8 @@ def _submit_speeds(
     rows = {v.name: v for v in study.variants}
     for plan in existing:
         for speed in speeds:
-            job = interface.submit(
-                session, job_request(plan.assembly, plan.revision, speed, settings), user, queue=queue
-            )
+            request = job_request(plan.assembly, plan.revision, speed, settings)
+            job = interface.submit(session, request, user, queue=queue, resolver=library_resolver)
             session.add(
                 StudyRun(study_id=study.id, variant_id=rows[plan.variant.name].id, speed_kmh=speed, job_id=job.id)
             )

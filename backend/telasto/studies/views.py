@@ -7,7 +7,7 @@ from typing import Any
 
 import telasto_jobs.interface as interface
 from sqlalchemy.orm import Session
-from telasto_jobs.db import as_utc
+from telasto_jobs.interface import as_utc
 
 from telasto.db.models_studies import Study
 from telasto.studies import measurement_service as measurements

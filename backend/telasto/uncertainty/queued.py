@@ -17,10 +17,7 @@ import numpy as np
 import telasto_jobs.interface as interface
 from sqlalchemy import update
 from sqlalchemy.orm import Session
-from telasto_jobs.db import utcnow
-from telasto_jobs.errors import JobError, JobInputError, JobNotFoundError
-from telasto_jobs.resolve import ResolvedRun
-from telasto_jobs.schemas import JobCreate
+from telasto_jobs.interface import JobCreate, JobError, JobInputError, JobNotFoundError, ResolvedRun, utcnow
 
 from telasto.auth.access import READ, RUN, scope_of
 from telasto.calibrate import MIN_TENSION_N, with_track_tension

@@ -20,7 +20,7 @@ from typing import Any
 
 import numpy as np
 from sqlalchemy.orm import Session
-from telasto_jobs.db import utcnow
+from telasto_jobs.interface import utcnow
 
 from telasto.db.models_jobs import FINAL_STATES, Job
 from telasto.db.models_studies import Study

@@ -20,8 +20,7 @@ from fastapi import APIRouter, Depends, Header, Query, Request
 from fastapi.responses import Response, StreamingResponse
 from sqlalchemy.exc import DBAPIError, DisconnectionError
 from sqlalchemy.orm import Session, sessionmaker
-from telasto_jobs.errors import JobNotFoundError
-from telasto_jobs.interface import JobError, JobQueue, Resolver, library_resolver, make_queue
+from telasto_jobs.interface import JobError, JobNotFoundError, JobQueue, Resolver, make_queue
 
 from telasto.api.deps import (
     CurrentUser,
@@ -40,6 +39,7 @@ from telasto.api.schemas_jobs import JobCreate, JobList, JobPublic, JobState
 from telasto.auth import service as auth_service
 from telasto.auth.access import Scope, bind_scope, scope_of
 from telasto.db.session import database_unavailable, session_factory
+from telasto.jobs_glue import library_resolver
 
 router = APIRouter(prefix="/api/jobs", tags=["jobs"])
 

@@ -15,7 +15,7 @@ from fastapi.encoders import jsonable_encoder
 from fastapi.responses import Response
 from pydantic import BaseModel, FiniteFloat
 from sqlalchemy.orm import Session
-from telasto_jobs.queue import JobQueue, make_queue
+from telasto_jobs.interface import JobQueue, make_queue
 
 from telasto.api.deps import CurrentUser, SessionDep, SettingsDep, SubmissionRate
 from telasto.api.documents import read_document
