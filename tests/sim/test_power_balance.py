@@ -19,7 +19,7 @@ import numpy as np
 import pytest
 from sim_rigs import contact, thesis_like_rig
 from telasto.sim.engine import exu
-from telasto.sim.model import BuiltModel, _bearing_damping, build_model
+from telasto.sim.model import BuiltModel, bearing_damping, build_model
 from telasto.sim.recorder import Recorder
 from telasto.sim.run import _solver_type, simulation_settings
 from telasto.sim.wrapper import rail_direction
@@ -93,7 +93,7 @@ class Audit:
         rig, power = self.built.rig, 0.0
         masses = {"sprocket": rig.sprocket.mass_kg} | {w.name: w.mass_kg for w in rig.wheels}
         for name, i in self.holders.items():
-            c = _bearing_damping(masses[name])
+            c = bearing_damping(masses[name])
             wheel = next((w for w in rig.wheels if w.name == name), None)
             if wheel is not None and wheel.on_tensioner:
                 e = rail_direction(rig)

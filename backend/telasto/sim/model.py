@@ -212,11 +212,11 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     mbs = system.AddSystem()
     law, notes = effective_law(rig, settings)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
-    segments, seg_markers, reference = _add_segments(mbs, rig, wrap)
+    segments, seg_markers, reference = add_segments(mbs, rig, wrap)
     compiled_chain = compiled_chain_params(rig, settings, law)
     force_law = None if compiled_chain is not None else add_connections(mbs, rig, settings, law, seg_markers)
     holders, holder_markers, bearings = _add_holders(mbs, rig, wrap, ground)
-    torque_load = _coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
+    torque_load = coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
     if settings.track_element == "compiled":  # joints (isotropic), contacts and the segments' weight
         ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
         wheels = {w.name: holder_markers[w.name] for w in rig.wheels}
@@ -234,7 +234,7 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
         weight = rig.track.segment_mass_kg * rig.gravity_m_s2
         for node in segments[0]:
-            _coordinate_load(mbs, node, 1, -weight)
+            coordinate_load(mbs, node, 1, -weight)
         contact = ct.add_general_contact(mbs, rig, wrap, ground, seg_markers, holder_markers, phase)
     sensors = _add_sensors(mbs, rig, holders, bearings)
     mbs.Assemble()
@@ -260,10 +260,14 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     )
 
 
-def _add_segments(
+def add_segments(
     mbs: Any, rig: Type1Rig, wrap: TrackWrap
 ) -> tuple[tuple[list[Any], list[Any]], list[tuple[Any, Any]], np.ndarray]:
-    """Segment nodes and bodies at the wrapped poses; markers at the front (-p/2) and rear (+p/2) joints."""
+    """Add one rigid 2D node and body per track segment at the wrapped poses (world side view: x, z in m, the
+    angle in rad) and its joint markers at the front (-p/2) and rear (+p/2) ends, in the body frame.
+
+    Returns ((nodes, bodies), [(front, rear) marker per segment], the poses as an (N, 3) array). Builder step
+    shared with the full vehicle (``sim/vehicle/model.py``)."""
     half = 0.5 * rig.track.pitch_m
     nodes, bodies, markers = [], [], []
     for x, z, angle in wrap.segment_poses:
@@ -285,23 +289,26 @@ def _add_segments(
     return (nodes, bodies), markers, np.array(wrap.segment_poses, dtype=float)
 
 
-def _coordinate_load(mbs: Any, node: Any, coordinate: int, load: float) -> Any:
-    """A constant generalized force on one node coordinate (N along X/Y, Nm about Z)."""
+def coordinate_load(mbs: Any, node: Any, coordinate: int, load: float) -> Any:
+    """Add a constant generalized force on one coordinate of ``node`` (0, 1: N along world X, Y; 2: Nm about Z);
+    returns the load's index (its value can be changed later, e.g. the drive torque)."""
     marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
     return mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
 
 
-def _bearing_damping(mass_kg: float) -> float:
+def bearing_damping(mass_kg: float) -> float:
+    """Damping coefficient (N s/m) of a bearing spring holding ``mass_kg``: ``BEARING_DAMPING_RATIO`` of the
+    critical damping at ``BEARING_STIFFNESS_N_PER_M``. The loss budget uses it to book the same dampers."""
     return 2.0 * BEARING_DAMPING_RATIO * math.sqrt(BEARING_STIFFNESS_N_PER_M * mass_kg)
 
 
 def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -> tuple[BearingLoss, ...]:
     """The holders' bearings as the loss budget sees them (the same dampers and friction ``_add_holders`` adds):
     isotropic bearing dampers, the tensioner's damper along the rail, bearing friction torques."""
-    c_sprocket = _bearing_damping(rig.sprocket.mass_kg)
+    c_sprocket = bearing_damping(rig.sprocket.mass_kg)
     out = [BearingLoss("sprocket", markers["sprocket"], ground_marker, c_sprocket, c_sprocket)]
     for w in rig.wheels:
-        c = _bearing_damping(w.mass_kg)
+        c = bearing_damping(w.mass_kg)
         loss = BearingLoss(
             w.name,
             markers[w.name],
@@ -344,7 +351,7 @@ def _add_holders(
             bearings[name] = _add_tensioner(mbs, rig, wrap, ground, marker, mass)
         else:
             anchor = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[cx, cz, 0.0]))
-            c = _bearing_damping(mass)
+            c = bearing_damping(mass)
             bearings[name] = mbs.AddObject(
                 eii.ObjectConnectorCartesianSpringDamper(
                     markerNumbers=[anchor, marker],
@@ -376,7 +383,7 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     ht[:2, 3] = wrap.idler_center
     anchor = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localHT=ht))
     t = rig.tensioner
-    c_across = _bearing_damping(mass)
+    c_across = bearing_damping(mass)
     stiffness = np.diag([t.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M, 0.0, 0.0, 0.0, 0.0])
     damping = np.diag([t.damping_ns_per_m, c_across, 0.0, 0.0, 0.0, 0.0])
     spring = mbs.AddObject(
@@ -412,6 +419,3 @@ def _add_sensors(mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dic
             eii.SensorObject(objectNumber=connector, outputVariableType=variable, storeInternal=True, writeToFile=False)
         )
     return sensors
-
-
-_add_connections = add_connections  # the name other model builders (sim/vehicle) import

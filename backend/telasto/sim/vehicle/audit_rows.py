@@ -13,7 +13,8 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
+from telasto.sim.model import BEARING_STIFFNESS_N_PER_M
+from telasto.sim.model import bearing_damping as _bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
 from telasto.sim.vehicle.profile import NUMPY_OPS

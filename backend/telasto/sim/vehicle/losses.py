@@ -25,7 +25,8 @@ from typing import Any
 import numpy as np
 
 from telasto.sim.losses import budget_dict
-from telasto.sim.model import BEARING_FRICTION_ZONE_RAD_S, _bearing_damping
+from telasto.sim.model import BEARING_FRICTION_ZONE_RAD_S
+from telasto.sim.model import bearing_damping as _bearing_damping
 from telasto.sim.track_element import BearingLoss, TrackElement
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle import snow_kernel as sk

@@ -19,16 +19,15 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.chain import compiled_chain_params
+from telasto.sim.chain import add_connections, compiled_chain_params
 from telasto.sim.engine import eii, exu
 from telasto.sim.model import (
     BEARING_FRICTION_ZONE_RAD_S,
     BEARING_STIFFNESS_N_PER_M,
     STEP_SAFETY,
-    _add_connections,
-    _add_segments,
-    _bearing_damping,
-    _coordinate_load,
+    add_segments,
+    bearing_damping,
+    coordinate_load,
     effective_law,
     stable_step_s,
     tooth_phase,
@@ -114,7 +113,7 @@ class _Builder:
         return self.mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.bodies[name], localHT=ht))
 
     def bushing(self, a: Any, b: Any, mass_kg: float) -> Any:
-        c = _bearing_damping(mass_kg)
+        c = bearing_damping(mass_kg)
         k = JOINT_STIFFNESS_N_PER_M
         return self.mbs.AddObject(
             eii.ObjectConnectorCartesianSpringDamper(markerNumbers=[a, b], stiffness=[k, k, 0.0], damping=[c, c, 0.0])
@@ -162,15 +161,15 @@ def build_vehicle(rig: VehicleRig, settings: SimSettings) -> VehicleModel:
     law, notes = effective_law(ts, settings)
     b = _Builder(mbs, placement)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
-    segments, seg_markers, reference = _add_segments(
+    segments, seg_markers, reference = add_segments(
         mbs, ts, replace(wrap, segment_poses=placement.poses(wrap.segment_poses))
     )
     compiled_chain = compiled_chain_params(ts, settings, law)
-    keep_alive = [None if compiled_chain is not None else _add_connections(mbs, ts, settings, law, seg_markers)]
+    keep_alive = [None if compiled_chain is not None else add_connections(mbs, ts, settings, law, seg_markers)]
     if settings.track_element == "exudyn":  # the compiled element carries the segments' weight itself
         weight = ts.track.segment_mass_kg * ts.gravity_m_s2  # as coordinate loads: cheaper than mass loads
         for node in segments[0]:
-            _coordinate_load(mbs, node, 1, -weight)
+            coordinate_load(mbs, node, 1, -weight)
     parts = _add_vehicle_parts(mbs, rig, wrap, b)
     keep_alive.append(parts.one_sided)
     half_belt = 0.5 * ts.track.thickness_m
@@ -303,7 +302,7 @@ def _add_wheels(mbs: Any, rig: VehicleRig, wrap: TrackWrap, b: _Builder) -> dict
             e = np.asarray(rail_direction(ts), dtype=float)
             # the preload as a pre-stretch of the slider spring, so its reaction acts on the rails, not ground
             anchor = center + wrap.idler_preload_n / ts.tensioner.stiffness_n_per_m * e
-            c_across = _bearing_damping(w.mass_kg)
+            c_across = bearing_damping(w.mass_kg)
             stiffness = np.diag([ts.tensioner.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M, 0, 0, 0, 0])
             damping = np.diag([ts.tensioner.damping_ns_per_m, c_across, 0, 0, 0, 0])
             mbs.AddObject(
@@ -351,7 +350,7 @@ def _add_front(mbs: Any, rig: VehicleRig, b: _Builder) -> Any:
     marker = b.frame("front", f.center)
     # preload as a pre-compression: the anchor sits preload/k below the wheel, so the spring pushes it down
     anchor = np.array(f.center) - np.array([0.0, f.preload_n / f.wheel_rate_n_per_m])
-    c_x = _bearing_damping(f.mass_kg)
+    c_x = bearing_damping(f.mass_kg)
     mbs.AddObject(
         eii.ObjectConnectorRigidBodySpringDamper(
             markerNumbers=[b.frame(CHASSIS, anchor), marker],
