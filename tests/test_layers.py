@@ -77,6 +77,7 @@ RULES: dict[str, tuple[str, ...]] = {
             "telasto.sim.vehicle.placement",
             "telasto.sim.wrapper",
             "telasto.sim.wrap_path",
+            "telasto.sim.indices",
         )
     },
 }

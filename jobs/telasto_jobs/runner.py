@@ -50,7 +50,7 @@ def load_callable(spec: str) -> Callable[..., Any]:
     module_name, sep, attribute = spec.partition(":")
     if not sep or not module_name or not attribute:
         raise ValueError(f"runner {spec!r}: expected 'package.module:function'")
-    target = getattr(importlib.import_module(module_name), attribute, None)
+    target: Callable[..., Any] | None = getattr(importlib.import_module(module_name), attribute, None)
     if not callable(target):
         raise ValueError(f"runner {spec!r}: {attribute!r} is not a callable of {module_name}")
     return target

@@ -28,6 +28,7 @@ from telasto.sim.chain import (
 )
 from telasto.sim.connection import ConnectionLaw, scaled_law
 from telasto.sim.engine import eii, exu
+from telasto.sim.indices import LoadIndex, MarkerIndex, NodeIndex, ObjectIndex, SensorIndex
 from telasto.sim.refine import refined_rig
 from telasto.sim.track_element import BearingLoss, Holders, TrackElement, add_track_element
 from telasto.sim.wrapper import TrackWrap, WrapError, rail_direction, static_stretch_m, wrap_track
@@ -54,11 +55,11 @@ class BuiltModel:
     settings: SimSettings
     wrap: TrackWrap
     law: ConnectionLaw
-    segment_nodes: list[Any]
-    holder_nodes: dict[str, Any]
-    sprocket_node: Any
-    torque_load: Any
-    sensors: dict[str, Any]
+    segment_nodes: list[NodeIndex]
+    holder_nodes: dict[str, NodeIndex]
+    sprocket_node: NodeIndex
+    torque_load: LoadIndex
+    sensors: dict[str, SensorIndex]
     general_contact: Any
     segment_reference: np.ndarray
     notes: list[str] = field(default_factory=list)
@@ -73,7 +74,8 @@ class BuiltModel:
         if joints is not None and isinstance(element, TrackElement) and element.branches.shape[1] > 0:
             nb = element.branches.shape[1]
             sigma = element.memory[1, np.asarray(joints), 3 : 3 + nb].sum(axis=-1)
-            return element.chain[1] * np.asarray(stretch_m) + sigma
+            force: np.ndarray = element.chain[1] * np.asarray(stretch_m) + sigma
+            return force
         if self.longitudinal_stiffness_n_per_m is not None:
             return self.longitudinal_stiffness_n_per_m * np.asarray(stretch_m)
         return self.law.longitudinal_force_array_n(np.asarray(stretch_m))
@@ -262,14 +264,16 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
 
 def add_segments(
     mbs: Any, rig: Type1Rig, wrap: TrackWrap
-) -> tuple[tuple[list[Any], list[Any]], list[tuple[Any, Any]], np.ndarray]:
+) -> tuple[tuple[list[NodeIndex], list[ObjectIndex]], list[tuple[MarkerIndex, MarkerIndex]], np.ndarray]:
     """Add one rigid 2D node and body per track segment at the wrapped poses (world side view: x, z in m, the
     angle in rad) and its joint markers at the front (-p/2) and rear (+p/2) ends, in the body frame.
 
     Returns ((nodes, bodies), [(front, rear) marker per segment], the poses as an (N, 3) array). Builder step
     shared with the full vehicle (``sim/vehicle/model.py``)."""
     half = 0.5 * rig.track.pitch_m
-    nodes, bodies, markers = [], [], []
+    nodes: list[NodeIndex] = []
+    bodies: list[ObjectIndex] = []
+    markers: list[tuple[MarkerIndex, MarkerIndex]] = []
     for x, z, angle in wrap.segment_poses:
         node = mbs.AddNode(
             eii.NodeRigidBody2D(
@@ -289,11 +293,12 @@ def add_segments(
     return (nodes, bodies), markers, np.array(wrap.segment_poses, dtype=float)
 
 
-def coordinate_load(mbs: Any, node: Any, coordinate: int, load: float) -> Any:
+def coordinate_load(mbs: Any, node: NodeIndex, coordinate: int, load: float) -> LoadIndex:
     """Add a constant generalized force on one coordinate of ``node`` (0, 1: N along world X, Y; 2: Nm about Z);
     returns the load's index (its value can be changed later, e.g. the drive torque)."""
     marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
-    return mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
+    load_index: LoadIndex = mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
+    return load_index
 
 
 def bearing_damping(mass_kg: float) -> float:
@@ -302,7 +307,9 @@ def bearing_damping(mass_kg: float) -> float:
     return 2.0 * BEARING_DAMPING_RATIO * math.sqrt(BEARING_STIFFNESS_N_PER_M * mass_kg)
 
 
-def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -> tuple[BearingLoss, ...]:
+def bearing_losses(
+    rig: Type1Rig, markers: dict[str, MarkerIndex], ground_marker: MarkerIndex
+) -> tuple[BearingLoss, ...]:
     """The holders' bearings as the loss budget sees them (the same dampers and friction ``_add_holders`` adds):
     isotropic bearing dampers, the tensioner's damper along the rail, bearing friction torques."""
     c_sprocket = bearing_damping(rig.sprocket.mass_kg)
@@ -331,8 +338,8 @@ def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -
 
 
 def _add_holders(
-    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any
-) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: ObjectIndex
+) -> tuple[dict[str, NodeIndex], dict[str, MarkerIndex], dict[str, ObjectIndex]]:
     """Sprocket and wheel bodies on bearing springs; the rear idler on the tensioner; bearing friction."""
     items = [("sprocket", rig.sprocket.center, rig.sprocket.mass_kg, rig.sprocket.inertia_kgm2, 0.0, False)]
     items += [(w.name, w.center, w.mass_kg, w.inertia_kgm2, w.bearing_torque_nm, w.on_tensioner) for w in rig.wheels]
@@ -341,7 +348,9 @@ def _add_holders(
             nodeNumber=mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0, 0, 0])), coordinate=0
         )
     )
-    nodes, markers, bearings = {}, {}, {}
+    nodes: dict[str, NodeIndex] = {}
+    markers: dict[str, MarkerIndex] = {}
+    bearings: dict[str, ObjectIndex] = {}  # the bearing springs (and the tensioner's slider)
     for name, center, mass, inertia, bearing_torque, on_tensioner in items:
         cx, cz = wrap.idler_center if on_tensioner else center
         node = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[cx, cz, 0.0]))
@@ -374,7 +383,9 @@ def _add_holders(
     return nodes, markers, bearings
 
 
-def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker: Any, mass: float) -> Any:
+def _add_tensioner(
+    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: ObjectIndex, marker: MarkerIndex, mass: float
+) -> ObjectIndex:
     """Slider spring along the rail direction (stiff across it) plus the preload that balances the track."""
     e = rail_direction(rig)
     rotation = np.array([[e[0], -e[1], 0.0], [e[1], e[0], 0.0], [0.0, 0.0, 1.0]])
@@ -386,7 +397,7 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     c_across = bearing_damping(mass)
     stiffness = np.diag([t.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M, 0.0, 0.0, 0.0, 0.0])
     damping = np.diag([t.damping_ns_per_m, c_across, 0.0, 0.0, 0.0, 0.0])
-    spring = mbs.AddObject(
+    spring: ObjectIndex = mbs.AddObject(
         eii.ObjectConnectorRigidBodySpringDamper(markerNumbers=[anchor, marker], stiffness=stiffness, damping=damping)
     )
     mbs.AddLoad(
@@ -397,11 +408,13 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     return spring
 
 
-def _add_sensors(mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dict[str, Any]) -> dict[str, Any]:
+def _add_sensors(
+    mbs: Any, rig: Type1Rig, holders: dict[str, NodeIndex], bearings: dict[str, ObjectIndex]
+) -> dict[str, SensorIndex]:
     """Named, internally stored sensors: sprocket speed and the bearing (= contact) force of every holder."""
     ovt = exu.OutputVariableType
     idler = next((w.name for w in rig.wheels if w.on_tensioner), None)
-    sensors = {
+    sensors: dict[str, SensorIndex] = {
         "sprocket_angular_velocity": mbs.AddSensor(
             eii.SensorNode(
                 nodeNumber=holders["sprocket"],

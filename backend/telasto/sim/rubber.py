@@ -57,7 +57,8 @@ class MaxwellBranches:
 
     def loss_factor(self, frequency_hz: float | np.ndarray) -> np.ndarray:
         """tan delta = E'' / E' at ``frequency_hz``."""
-        return self.loss(frequency_hz) / self.storage(frequency_hz)
+        ratio: np.ndarray = self.loss(frequency_hz) / self.storage(frequency_hz)
+        return ratio
 
     def instantaneous(self) -> float:
         """Stiffness ratio against a step of deformation (all dashpots locked): what an explicit step sees."""

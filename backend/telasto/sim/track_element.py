@@ -177,7 +177,8 @@ class TrackElement:
             sd.GetODE2Coordinates(copy=False), sd.GetODE2Coordinates_t(copy=False), *self._head, t, *self._tail
         )
         self.calls += 1
-        return self.out.tolist()
+        forces: list[float] = self.out.tolist()
+        return forces
 
 
 class _Nodes:
@@ -208,7 +209,12 @@ class _Nodes:
 
 
 def _circle(
-    nodes: _Nodes, marker: Any, radius: float, contact: ContactParams, slot: int, local=(0.0, 0.0)
+    nodes: _Nodes,
+    marker: Any,
+    radius: float,
+    contact: ContactParams,
+    slot: int,
+    local: tuple[float, float] = (0.0, 0.0),
 ) -> list[float]:
     node, tf = nodes.of_marker(marker)
     x, y, _ = tf @ np.array([local[0], local[1], 1.0])
@@ -327,4 +333,5 @@ def _bend_offsets(angles: np.ndarray) -> np.ndarray:
     """Per joint: the reference kink (in (-pi, pi], the loop's 2 pi is not a kink) minus the reference
     relative angle, so that the bending spring is zero when neighbours are in line."""
     rel = np.roll(angles, -1) - angles
-    return np.array([math.remainder(d, 2.0 * math.pi) for d in rel]) - rel
+    offsets: np.ndarray = np.array([math.remainder(d, 2.0 * math.pi) for d in rel]) - rel
+    return offsets

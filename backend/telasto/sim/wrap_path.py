@@ -93,18 +93,20 @@ def _piece_point(piece: PathPiece, ds: float) -> np.ndarray:
 
 def _piece_distance(piece: PathPiece, pts: np.ndarray) -> np.ndarray:
     start, end = np.array(piece.start), np.array(piece.end)
-    endpoints = np.minimum(np.linalg.norm(pts - start, axis=1), np.linalg.norm(pts - end, axis=1))
+    endpoints: np.ndarray = np.minimum(np.linalg.norm(pts - start, axis=1), np.linalg.norm(pts - end, axis=1))
     if piece.is_arc:
         rel = pts - np.array(piece.center)
         tau = np.mod(np.arctan2(rel[:, 1], rel[:, 0]) - piece.angle0_rad, 2 * math.pi)
         radial = np.abs(np.linalg.norm(rel, axis=1) - piece.radius_m)
-        return np.where(tau <= piece.sweep_rad, radial, endpoints)
+        on_arc: np.ndarray = np.where(tau <= piece.sweep_rad, radial, endpoints)
+        return on_arc
     if piece.length_m <= 0:
         return endpoints
     direction = (end - start) / piece.length_m
     t = np.clip((pts - start) @ direction, 0.0, piece.length_m)
     foot = start + t[:, None] * direction
-    return np.linalg.norm(pts - foot, axis=1)
+    on_line: np.ndarray = np.linalg.norm(pts - foot, axis=1)
+    return on_line
 
 
 def _tangent_normal_angle(a: Holder, b: Holder) -> float | None:

@@ -105,7 +105,7 @@ def _range_of(value_field: str, positive: bool = False) -> Any:
             check_range_holds(span, value, positive=positive)
         return span
 
-    return field_validator("range")(classmethod(check))  # type: ignore[arg-type]
+    return field_validator("range")(classmethod(check))
 
 
 class Quantity(Provenance):

@@ -21,6 +21,7 @@ import numpy as np
 
 from telasto.sim.chain import add_connections, compiled_chain_params
 from telasto.sim.engine import eii, exu
+from telasto.sim.indices import LoadIndex, MarkerIndex, NodeIndex, ObjectIndex
 from telasto.sim.model import (
     BEARING_FRICTION_ZONE_RAD_S,
     BEARING_STIFFNESS_N_PER_M,
@@ -58,17 +59,17 @@ class VehicleModel:
     wrap: TrackWrap
     placement: Placement
     law: Any
-    segment_nodes: list[Any]
+    segment_nodes: list[NodeIndex]
     segment_reference: np.ndarray
-    nodes: dict[str, Any]
-    point_markers: dict[tuple[str, float, float], Any]
-    torque_loads: tuple[Any, Any]
-    straps: list[Any]  # tension-only limiter connectors (object indices)
-    segment_bottom_markers: list[Any]
+    nodes: dict[str, NodeIndex]
+    point_markers: dict[tuple[str, float, float], MarkerIndex]
+    torque_loads: tuple[LoadIndex, LoadIndex]
+    straps: list[ObjectIndex]  # tension-only limiter connectors
+    segment_bottom_markers: list[MarkerIndex]
     general_contact: Any
     ground: Any = None  # RoadGround (type 2) or SnowGround (type 3): the ground loads
-    stops: dict[str, Any] = field(default_factory=dict)  # one-sided stops by name (object indices)
-    aero_load: Any = None  # the aerodynamic drag on the chassis cm (a force load; None: no aero)
+    stops: dict[str, ObjectIndex] = field(default_factory=dict)  # one-sided stops by name
+    aero_load: LoadIndex | None = None  # the aerodynamic drag on the chassis cm (a force load; None: no aero)
     notes: list[str] = field(default_factory=list)
     keep_alive: list[Any] = field(default_factory=list)
 
@@ -78,22 +79,22 @@ class _Builder:
 
     def __init__(self, mbs: Any, placement: Placement) -> None:
         self.mbs, self.placement = mbs, placement
-        self.nodes: dict[str, Any] = {}
-        self.bodies: dict[str, Any] = {}
+        self.nodes: dict[str, NodeIndex] = {}
+        self.bodies: dict[str, ObjectIndex] = {}
         self.cms: dict[str, np.ndarray] = {}
-        self.point_markers: dict[tuple[str, float, float], Any] = {}
+        self.point_markers: dict[tuple[str, float, float], MarkerIndex] = {}
         self.gravity: list[Any] = []
 
-    def body(self, name: str, cm: tuple[float, float], mass: float, inertia: float, g: float) -> Any:
+    def body(self, name: str, cm: tuple[float, float], mass: float, inertia: float, g: float) -> ObjectIndex:
         x, z = self.placement.point(cm)
-        node = self.mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[x, z, self.placement.pitch_rad]))
-        body = self.mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=mass, inertia=inertia))
+        node: NodeIndex = self.mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[x, z, self.placement.pitch_rad]))
+        body: ObjectIndex = self.mbs.AddObject(eii.ObjectRigidBody2D(nodeNumber=node, mass=mass, inertia=inertia))
         self.nodes[name], self.bodies[name], self.cms[name] = node, body, np.array(cm, dtype=float)
         marker = self.mbs.AddMarker(eii.MarkerBodyMass(bodyNumber=body))
         self.mbs.AddLoad(eii.LoadMassProportional(markerNumber=marker, loadVector=[0.0, -g, 0.0]))
         return body
 
-    def point(self, name: str, p: tuple[float, float] | np.ndarray) -> Any:
+    def point(self, name: str, p: tuple[float, float] | np.ndarray) -> MarkerIndex:
         """Position marker on body ``name`` at the nominal point ``p`` (cached)."""
         key = (name, round(float(p[0]), 9), round(float(p[1]), 9))
         if key not in self.point_markers:
@@ -103,21 +104,24 @@ class _Builder:
             )
         return self.point_markers[key]
 
-    def frame(self, name: str, p: tuple[float, float] | np.ndarray, direction: np.ndarray | None = None) -> Any:
+    def frame(self, name: str, p: tuple[float, float] | np.ndarray, direction: np.ndarray | None = None) -> MarkerIndex:
         """Rigid marker on body ``name`` at nominal ``p``, its local x along ``direction`` (body frame)."""
         ht = np.eye(4)
         if direction is not None:
             e = direction / np.linalg.norm(direction)
             ht[:3, :3] = [[e[0], -e[1], 0.0], [e[1], e[0], 0.0], [0.0, 0.0, 1.0]]
         ht[:2, 3] = np.asarray(p, dtype=float) - self.cms[name]
-        return self.mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.bodies[name], localHT=ht))
+        marker: MarkerIndex = self.mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=self.bodies[name], localHT=ht))
+        return marker
 
-    def bushing(self, a: Any, b: Any, mass_kg: float) -> Any:
+    def bushing(self, a: MarkerIndex, b: MarkerIndex, mass_kg: float) -> ObjectIndex:
+        """Linkage bushing between markers ``a`` and ``b``: a stiff planar spring (N/m) with bearing damping."""
         c = bearing_damping(mass_kg)
         k = JOINT_STIFFNESS_N_PER_M
-        return self.mbs.AddObject(
+        bushing: ObjectIndex = self.mbs.AddObject(
             eii.ObjectConnectorCartesianSpringDamper(markerNumbers=[a, b], stiffness=[k, k, 0.0], damping=[c, c, 0.0])
         )
+        return bushing
 
 
 def vehicle_step_s(rig: VehicleRig, settings: SimSettings) -> float:
@@ -235,12 +239,12 @@ class _Parts:
     """What ``build_vehicle`` needs back from the vehicle's bodies and force elements."""
 
     one_sided: OneSidedSprings  # the compiled one-sided laws (keep alive)
-    straps: list[Any]
-    stops: dict[str, Any]
-    wheel_markers: dict[str, Any]
-    torque_loads: tuple[Any, Any]
+    straps: list[ObjectIndex]
+    stops: dict[str, ObjectIndex]
+    wheel_markers: dict[str, MarkerIndex]
+    torque_loads: tuple[LoadIndex, LoadIndex]
     front: Any
-    aero: Any
+    aero: LoadIndex | None
 
 
 def _add_vehicle_parts(mbs: Any, rig: VehicleRig, wrap: TrackWrap, b: _Builder) -> _Parts:

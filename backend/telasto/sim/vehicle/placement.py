@@ -43,7 +43,8 @@ class Placement:
     def points(self, pts: np.ndarray) -> np.ndarray:
         c, s = math.cos(self.pitch_rad), math.sin(self.pitch_rad)
         rot = np.array([[c, -s], [s, c]])
-        return np.asarray(pts, dtype=float) @ rot.T + np.array([0.0, self.lift_m])
+        placed: np.ndarray = np.asarray(pts, dtype=float) @ rot.T + np.array([0.0, self.lift_m])
+        return placed
 
     def poses(self, poses: np.ndarray) -> np.ndarray:
         out = np.array(poses, dtype=float)
