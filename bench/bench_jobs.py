@@ -6,14 +6,16 @@ simulated s in 3 steps of 10 ms wall) so the figures measure the queue, not Exud
 ``Topology.start_api`` makes a user who is a member of the default project and an API token of theirs, and
 every request here sends it (``Authorization: Bearer``; ``Topology.headers``).
 
-    .venv/bin/python bench/bench_jobs.py [--jobs 200] [--modes team,embedded]
+    PYTHONPATH=tests .venv/bin/python bench/bench_jobs.py [--jobs 200] [--modes team,embedded]
+
+telasto is the installed package; the test support (``tests/``: the topologies, the private servers, the fake
+runner) comes from ``PYTHONPATH=tests``, as pytest's rootdir gives it to the tests.
 """
 
 from __future__ import annotations
 
 import argparse
 import statistics
-import sys
 import tempfile
 import threading
 import time
@@ -23,14 +25,9 @@ from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
+from jobs.topology import Topology
 from sqlalchemy import create_engine, text
-
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO))
-
-from telasto.db.session import upgrade_database  # noqa: E402
-
-from tests.jobs.topology import Topology  # noqa: E402
+from telasto.db.session import upgrade_database
 
 POSTGRES = "postgresql+psycopg://postgres@127.0.0.1:5432/test"
 RUN = {"assembly": "sled", "speed_kmh": 20.0, "end_time_s": 0.3, "reuse": False}

@@ -10,7 +10,10 @@ private PostgreSQL and Redis servers (``tests/faults/servers.py``) on 127.0.0.1:
 ``git archive <commit> backend jobs``), in alternating rounds on the same servers and workers, so that a
 before/after comparison shares the machine's load. Prints p50/p99 per route and errors per round.
 
-    python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
+    PYTHONPATH=tests python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
+
+telasto is the installed package; the test support (``tests/``: the topologies, the private servers, the fake
+runner) comes from ``PYTHONPATH=tests``, as pytest's rootdir gives it to the tests.
 """
 
 from __future__ import annotations
@@ -23,7 +26,6 @@ import os
 import platform
 import random
 import statistics
-import sys
 import tempfile
 import time
 from collections import defaultdict
@@ -32,14 +34,11 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+from faults.servers import PrivatePostgres, PrivateRedis
+from jobs.topology import Topology
+from telasto.db.session import upgrade_database
 
 REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests"))
-sys.path.insert(0, str(REPO))
-
-from faults.servers import PrivatePostgres, PrivateRedis  # noqa: E402
-from jobs.topology import Topology  # noqa: E402
-from telasto.db.session import upgrade_database  # noqa: E402
 
 ASSEMBLY = "thesis-sled-type1"
 # Idle connections are dropped before uvicorn's 5 s keep-alive timeout: at httpx's default (also 5 s) a request

@@ -6,7 +6,10 @@ steady ``--rate`` through ``telasto_jobs.interface`` as the API does. Prints los
 end: goal 0), duplicated ones (more than one final event or result: goal 0), re-runs caused by the kills, and
 the queue latency (submission to the first claim) and end-to-end time percentiles.
 
-    python bench/bench_soak.py [--jobs 500] [--rate 5] [--kill-every 20] [--wall-per-step 0.05]
+    PYTHONPATH=tests python bench/bench_soak.py [--jobs 500] [--rate 5] [--kill-every 20] [--wall-per-step 0.05]
+
+telasto is the installed package; the test support (``tests/``: the topologies, the private servers, the fake
+runner) comes from ``PYTHONPATH=tests``, as pytest's rootdir gives it to the tests.
 """
 
 from __future__ import annotations
@@ -15,28 +18,23 @@ import argparse
 import os
 import platform
 import signal
-import sys
 import tempfile
 import threading
 import time
 from collections import Counter
 from pathlib import Path
 
-REPO = Path(__file__).resolve().parents[1]
-sys.path.insert(0, str(REPO / "tests"))
-sys.path.insert(0, str(REPO))
-
-from faults.servers import PrivatePostgres, PrivateRedis  # noqa: E402
-from jobs.rigs import fake_resolver  # noqa: E402
-from jobs.topology import Topology  # noqa: E402
-from sqlalchemy import select  # noqa: E402
-from telasto.config import Settings  # noqa: E402
-from telasto.db.models_jobs import FINAL_STATES, Job, JobEvent, JobResult  # noqa: E402
-from telasto.db.session import upgrade_database  # noqa: E402
-from telasto_jobs import interface  # noqa: E402
-from telasto_jobs.db import make_session_factory  # noqa: E402
-from telasto_jobs.queue import make_queue  # noqa: E402
-from telasto_jobs.schemas import JobCreate  # noqa: E402
+from faults.servers import PrivatePostgres, PrivateRedis
+from jobs.rigs import fake_resolver
+from jobs.topology import Topology
+from sqlalchemy import select
+from telasto.config import Settings
+from telasto.db.models_jobs import FINAL_STATES, Job, JobEvent, JobResult
+from telasto.db.session import upgrade_database
+from telasto_jobs import interface
+from telasto_jobs.db import make_session_factory
+from telasto_jobs.queue import make_queue
+from telasto_jobs.schemas import JobCreate
 
 
 def percentile(values: list[float], q: float) -> float:
