@@ -3,21 +3,27 @@
 It advances simulated time in 0.1 s steps, sleeping ``TELASTO_FAKE_WALL_PER_STEP`` wall seconds per step
 (default 0.01) so tests can catch a job mid-run, and calls ``on_progress`` like the real simulation does.
 Rig names steer it: ``diverges`` diverges half-way, ``explodes`` raises, ``slow`` takes 0.1 s wall per step.
+The progress carries a wavy torque (100 + 10 sin 20t Nm); the result is the test kit's steady run
+(``testkit.stand_in.steady_result``: 100 Nm at the commanded speed) up to where the run stopped, with the
+poses it streamed.
 """
 
 from __future__ import annotations
 
 import os
 import time
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
+from types import SimpleNamespace
 from typing import Any
 
 import numpy as np
+from testkit.stand_in import Result, steady_result
 
 N_SEGMENTS = 8
 SAMPLE_RATE_HZ = 100.0
 POSE_RATE_HZ = 30.0
 STEP_S = 0.1
+TORQUE_NM = 100.0  # the result's steady torque; the progress waves around it
 
 
 @dataclass
@@ -29,20 +35,11 @@ class FakeProgress:
     poses: dict[str, Any] = field(default_factory=dict)
 
 
-@dataclass
-class FakeResult:
-    status: str
-    summary: dict[str, Any]
-    series: dict[str, Any]
-    pose_times_s: Any
-    poses: Any
-
-
 def _series(t0: float, t1: float, speed_kmh: float) -> dict[str, list[float]]:
     times = np.arange(round(t0 * SAMPLE_RATE_HZ), round(t1 * SAMPLE_RATE_HZ)) / SAMPLE_RATE_HZ
     return {
         "time_s": times.tolist(),
-        "sprocket_torque_nm": (100.0 + 10.0 * np.sin(20 * times)).tolist(),
+        "sprocket_torque_nm": (TORQUE_NM + 10.0 * np.sin(20 * times)).tolist(),
         "sprocket_speed_kmh": (speed_kmh * (1 - np.exp(-times))).tolist(),
         "track_speed_kmh": (speed_kmh * (1 - np.exp(-times))).tolist(),
     }
@@ -54,7 +51,7 @@ def _poses(t0: float, t1: float) -> tuple[list[float], list[list[list[float]]]]:
     return times, frames
 
 
-def run(rig: Any, settings: Any, on_progress: Any) -> FakeResult:
+def run(rig: Any, settings: Any, on_progress: Any) -> Result:
     """Simulate ``settings.end_time_s`` seconds of a fake track."""
     name = rig.assembly_name
     wall_per_step = 0.1 if name == "slow" else float(os.environ.get("TELASTO_FAKE_WALL_PER_STEP", "0.01"))
@@ -81,17 +78,21 @@ def run(rig: Any, settings: Any, on_progress: Any) -> FakeResult:
         if on_progress(event) is False:
             status = "cancelled"
             break
-    series = {key: np.asarray(value) for key, value in _series(0.0, t, speed).items()}
+    samples = round(t * SAMPLE_RATE_HZ)
     pose_times, frames = _poses(0.0, t)
-    summary = {
-        "mean_torque_nm": float(np.mean(series["sprocket_torque_nm"])) if len(series["time_s"]) else 0.0,
-        "torque_spread_nm": 20.0,
-        "mean_speed_kmh": speed,
-        "power_w": 1000.0,
-        "sim_time_s": t,
-        "wall_time_s": time.monotonic() - start_wall,
-        "steps": int(t / 1e-4),
-        "diverged_at_s": diverged_at,
-        "cause": "joint left its path" if diverged_at else None,
-    }
-    return FakeResult(status, summary, series, np.asarray(pose_times), np.asarray(frames).reshape(-1, N_SEGMENTS, 3))
+    result = steady_result(
+        getattr(rig, "track_system", rig),  # a full vehicle's sprocket and belt are its track system's
+        SimpleNamespace(speed_kmh=speed, end_time_s=t),  # the series end where the run stopped
+        TORQUE_NM,
+        samples,
+        mean_torque_nm=TORQUE_NM if samples else 0.0,
+        torque_spread_nm=20.0,
+        power_w=1000.0,
+        sim_time_s=t,
+        wall_time_s=time.monotonic() - start_wall,
+        steps=int(t / 1e-4),
+        diverged_at_s=diverged_at,
+        cause="joint left its path" if diverged_at else None,
+    )
+    poses = np.asarray(frames).reshape(-1, N_SEGMENTS, 3)
+    return replace(result, status=status, pose_times_s=np.asarray(pose_times), poses=poses)

@@ -20,7 +20,7 @@ from telasto_jobs.schemas import JobCreate
 from telasto_jobs.storage import LocalResultStore, encode_poses, read_table
 
 from .rigs import fake_resolver
-from .topology import FAKE_RUNNER, REPO
+from .topology import FAKE_RUNNER, REPO, child_pythonpath
 
 
 @pytest.fixture
@@ -50,7 +50,7 @@ def test_the_migration_builds_the_tables_the_models_describe(migrated: Settings)
 def test_embedded_worker_subprocess_runs_jobs(
     jobs_settings: Settings, sessions: sessionmaker[Session], queue: JobQueue, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    monkeypatch.setenv("PYTHONPATH", str(REPO))
+    monkeypatch.setenv("PYTHONPATH", child_pythonpath())
     settings = jobs_settings.model_copy(update={"embedded_worker": True})
     handle = embedded.start(settings, worker_args=("--runner", FAKE_RUNNER, "--lease-seconds", "2"))
     try:
@@ -173,7 +173,8 @@ def test_concurrency_two_runs_jobs_side_by_side_in_two_processes(
         request = JobCreate(assembly="slow", speed_kmh=20.0, end_time_s=1.0, reuse=False)
         ids = [interface.submit(session, request, "local", queue=queue, resolver=fake_resolver).id for _ in range(4)]
     command = [sys.executable, "-m", "telasto_jobs", "worker", "--concurrency", "2", "--runner", FAKE_RUNNER]
-    worker = subprocess.Popen(command, cwd=REPO, env=embedded.worker_environment(jobs_settings))
+    env = {**embedded.worker_environment(jobs_settings), "PYTHONPATH": child_pythonpath()}
+    worker = subprocess.Popen(command, cwd=REPO, env=env)
     try:
         deadline = time.monotonic() + 60
         while time.monotonic() < deadline:

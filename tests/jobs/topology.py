@@ -18,9 +18,10 @@ REPO = Path(__file__).resolve().parents[2]
 FAKE_RUNNER = "tests.jobs.fake_runner:run"
 
 
-# This checkout's packages first (not whichever checkout the virtualenv was installed from), then the tests.
+# This checkout's packages first (not whichever checkout the virtualenv was installed from), then the tests:
+# the repository (``tests.jobs.fake_runner``) and tests/ (``testkit``, as pytest's rootdir gives it to the tests).
 def child_pythonpath(code_root: Path = REPO) -> str:
-    return os.pathsep.join([str(code_root / "backend"), str(code_root / "jobs"), str(REPO)])
+    return os.pathsep.join([str(code_root / "backend"), str(code_root / "jobs"), str(REPO), str(REPO / "tests")])
 
 
 def free_port() -> int:
