@@ -16,26 +16,19 @@ from telasto.db.session import session_factory
 from telasto.errors import describe
 from telasto.library.seed import ensure_seeded
 from telasto_jobs import interface
-from testkit.app import app_on
 from testkit.stand_in import run_jobs
+from testkit.studies import study_api, study_body
 
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "studies" / "thesis-sled.yaml"
-SMALL = {
-    "name": "api-small",
-    "base": {"assembly": "thesis-sled-type1"},
-    "speeds_kmh": [10, 25],
-    "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]},
-    "variants": [{"name": "big-sprocket", "changes": {"sprocket.teeth": 9}}],
-}
+SMALL = study_body("api-small", [{"name": "big-sprocket", "changes": {"sprocket.teeth": 9}}])
 
 
 @pytest.fixture
 def api(engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
     with session_factory(engine)() as session:
         ensure_seeded(session)
-    app = app_on(engine, queue_dir=tmp_path)
-    yield TestClient(app), engine
-    app.dependency_overrides.clear()
+    with study_api(engine, tmp_path) as client_and_engine:
+        yield client_and_engine
 
 
 def _jobs(view: dict[str, Any]) -> list[int]:

@@ -19,17 +19,11 @@ import pytest
 import yaml
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
-from telasto.api.app import create_app
-from telasto.api.deps import get_engine
-from telasto.api.routers.studies import get_queue
-from telasto.config import Settings
 from telasto.db.models_jobs import Job
 from telasto.db.models_uncertainty import Ensemble
 from telasto.db.session import session_factory
 from telasto.errors import describe
-from telasto_jobs.queue import make_queue
-from telasto_jobs.worker import execute_job
-from testkit.stand_in import FAST, linear_runner
+from testkit.studies import run_queued, study_api, study_body
 
 TARGET = 12.673
 BEARING = "subsystems.rear_suspension.parameters.wheel_bearing_torque_nm"
@@ -37,41 +31,26 @@ RAIL_MU = "materials.steel-clip-on-uhmwpe.mu_dynamic"
 TENSION = "subsystems.rear_suspension.parameters.track_tension_n"
 PTFE = "steel-clip-on-ptfe-uhmwpe"
 EXAMPLE = Path(__file__).resolve().parents[2] / "examples" / "studies" / "thesis-sled.yaml"
-STUDY = {
-    "name": "robust-calibrated",
-    "base": {"assembly": "thesis-sled-type1"},
-    "speeds_kmh": [10, 25],
-    "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]},
-    "variants": [
+STUDY = study_body(
+    "robust-calibrated",
+    [
         {"name": "ptfe", "changes": {"rear_suspension.contacts.rails_track": PTFE}},
         {"name": "low-tension", "changes": {"rear_suspension.track_tension_n": 120.0}},
         {"name": "big-sprocket", "changes": {"sprocket.teeth": 9}},
     ],
-    "uncertainty": {"samples": 4, "seed": 5, "calibrate_to": {"speed_kmh": 25, "torque_nm": TARGET}},
-}
+    uncertainty={"samples": 4, "seed": 5, "calibrate_to": {"speed_kmh": 25, "torque_nm": TARGET}},
+)
 
 
 @pytest.fixture
 def api(seeded_engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
-    app = create_app()
-    app.dependency_overrides[get_engine] = lambda: seeded_engine
-    app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=tmp_path))
-    yield TestClient(app), seeded_engine
-    app.dependency_overrides.clear()
+    with study_api(seeded_engine, tmp_path) as client_and_engine:
+        yield client_and_engine
 
 
 def _study() -> dict[str, Any]:
     library = yaml.safe_load(EXAMPLE.read_text())["library"]
     return {**STUDY, "library": [spec for spec in library if spec["name"] == PTFE]}
-
-
-def _run_queued(engine: Engine) -> int:
-    sessions = session_factory(engine)
-    with sessions() as session:
-        queued = session.execute(select(Job.id).where(Job.state == "queued")).scalars().all()
-    for job_id in queued:
-        execute_job(job_id, sessions, runner=linear_runner, config=FAST)
-    return len(queued)
 
 
 def _baseline_values(engine: Engine, study_id: int) -> tuple[np.ndarray, np.ndarray, list[str]]:
@@ -106,14 +85,14 @@ def test_variants_reuse_the_baseline_samples_fitted_tension(api: tuple[TestClien
         "low-tension": "waiting",
         "big-sprocket": "waiting",
     }
-    assert _run_queued(engine) == 4 * 2 + 4 * 2  # the nominal runs and two calibration runs per sample
+    assert run_queued(engine) == 4 * 2 + 4 * 2  # the nominal runs and two calibration runs per sample
     with session_factory(engine)() as session:
         base_id = session.execute(
             select(Ensemble.id).where(Ensemble.study_id == study_id, Ensemble.variant == "baseline")
         ).scalar_one()
     # the fits are in: a read of the baseline's ensemble moves the whole study on (not the baseline alone)
     assert client.get(f"/api/ensembles/{base_id}").status_code == 200
-    assert _run_queued(engine) == 4 * 4 * 2
+    assert run_queued(engine) == 4 * 4 * 2
     robust = client.get(f"/api/studies/{study_id}/robust").json()
     assert robust["complete"] and set(robust["stages"].values()) == {"running"}
     bearing, mu, names = _baseline_values(engine, study_id)
@@ -178,5 +157,5 @@ def test_warm_started_sample_runs_continue_from_their_own_variants_nominal_rig(a
         )
         assert nominal and all("warm_start" not in job.settings for job in nominal)  # from rest, as before
     assert teeth == {"baseline": {8}, "big-sprocket": {9}}  # each variant starts from its own steady state
-    _run_queued(engine)
+    run_queued(engine)
     assert client.get(f"/api/studies/{study_id}/robust").json()["complete"]

@@ -8,39 +8,23 @@ from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
-from sqlalchemy import Engine, select
-from telasto.db.models_jobs import Job
-from telasto.db.session import session_factory
-from telasto_jobs.worker import execute_job
-from testkit.app import app_on
-from testkit.stand_in import FAST, linear_runner
+from sqlalchemy import Engine
+from testkit.studies import run_queued, study_api, study_body
 
-STUDY = {
-    "name": "robust-small",
-    "base": {"assembly": "thesis-sled-type1"},
-    "speeds_kmh": [10, 25],
-    "settings": {"end_time_s": 1.0, "window_s": [0.5, 1.0]},
-    "variants": [
+STUDY = study_body(
+    "robust-small",
+    [
         {"name": "big-sprocket", "changes": {"sprocket.teeth": 9}},
         {"name": "low-tension", "changes": {"rear_suspension.track_tension_n": 120.0}},
     ],
-    "uncertainty": {"samples": 4, "seed": 7},
-}
+    uncertainty={"samples": 4, "seed": 7},
+)
 
 
 @pytest.fixture
 def api(seeded_sqlite_engine: Engine, tmp_path: Path) -> Iterator[tuple[TestClient, Engine]]:
-    app = app_on(seeded_sqlite_engine, queue_dir=tmp_path)
-    yield TestClient(app), seeded_sqlite_engine
-    app.dependency_overrides.clear()
-
-
-def _run_all(engine: Engine) -> None:
-    sessions = session_factory(engine)
-    with sessions() as session:
-        queued = session.execute(select(Job.id).where(Job.state == "queued")).scalars().all()
-    for job_id in queued:
-        execute_job(job_id, sessions, runner=linear_runner, config=FAST)
+    with study_api(seeded_sqlite_engine, tmp_path) as client_and_engine:
+        yield client_and_engine
 
 
 def _entry(robust: dict[str, Any], variant: str, speed: float) -> dict[str, Any]:
@@ -53,7 +37,7 @@ def test_paired_power_changes_and_the_ranking_by_power(api: tuple[TestClient, En
     assert created.status_code == 201, created.text
     study_id = created.json()["id"]
     assert not client.get(f"/api/studies/{study_id}/robust").json()["complete"]
-    _run_all(engine)
+    run_queued(engine)
     robust = client.get(f"/api/studies/{study_id}/robust").json()
     assert robust["complete"] and robust["samples"] == 4
     big = _entry(robust, "big-sprocket", 25.0)
@@ -78,7 +62,7 @@ def test_an_identical_variant_is_exactly_equal_neither_cheaper_nor_dearer(api: t
     body = {**STUDY, "name": "robust-same", "variants": [{"name": "same", "changes": {"sprocket.teeth": 8}}]}
     created = client.post("/api/studies", json=body)
     assert created.status_code == 201, created.text
-    _run_all(engine)
+    run_queued(engine)
     robust = client.get(f"/api/studies/{created.json()['id']}/robust").json()
     for speed in (10.0, 25.0):
         same = _entry(robust, "same", speed)  # the base's own tooth count: the baseline design itself
