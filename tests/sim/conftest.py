@@ -1,10 +1,10 @@
-"""Fixtures of the simulation tests; the rig builders live in ``sim_rigs`` (importable by the tests)."""
+"""Fixtures of the simulation tests; the rig factory is the test kit's (``testkit.rigs``)."""
 
 from __future__ import annotations
 
 import pytest
-from sim_rigs import thesis_like_rig
 from telasto.sim_contract.rig import Type1Rig
+from testkit.rigs import thesis_like_rig
 
 
 @pytest.fixture

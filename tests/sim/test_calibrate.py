@@ -6,9 +6,9 @@ import json
 from pathlib import Path
 
 import pytest
-from sim_rigs import thesis_like_rig
 from telasto.calibrate import TARGET_TORQUE_NM, FitRecord, fit_track_tension, write_calibration
 from telasto.library.seed_files import load_spec_file
+from testkit.rigs import thesis_like_rig
 
 
 def test_secant_search_finds_the_tension_of_a_linear_torque_law() -> None:

@@ -6,7 +6,6 @@ import math
 
 import numpy as np
 import pytest
-from sim_rigs import thesis_like_rig
 from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim.chain import isotropic_stiffness_n_per_m, operating_tension_n
 from telasto.sim.engine import exu
@@ -16,6 +15,7 @@ from telasto.sim.run import simulate
 from telasto.sim.wrapper import static_stretch_m, wrap_track
 from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.settings import SimSettings
+from testkit.rigs import thesis_like_rig
 
 
 def settings(**kwargs: object) -> SimSettings:

@@ -14,12 +14,12 @@
 from __future__ import annotations
 
 import pytest
-from sim_rigs import contact, thesis_like_rig
 from telasto.library.to_rig import thesis_type1_rig
 from telasto.sim.run import simulate
 from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.settings import SimSettings
 from telasto.studies.compare import budget_difference
+from testkit.rigs import contact, thesis_like_rig
 
 
 def test_budget_of_the_thesis_sled_closes_within_one_percent() -> None:

@@ -17,7 +17,6 @@ from typing import Any
 
 import numpy as np
 import pytest
-from sim_rigs import contact, thesis_like_rig
 from telasto.sim.engine import exu
 from telasto.sim.model import BuiltModel, bearing_damping, build_model
 from telasto.sim.recorder import Recorder
@@ -25,6 +24,7 @@ from telasto.sim.run import _solver_type, simulation_settings
 from telasto.sim.wrapper import rail_direction
 from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.settings import SimSettings
+from testkit.rigs import contact, thesis_like_rig
 
 WINDOW_S = (1.6, 2.4)
 

@@ -4,11 +4,11 @@ from __future__ import annotations
 
 import numpy as np
 import pytest
-from sim_rigs import contact, thesis_like_rig
 from telasto.sim.run import simulate
 from telasto.sim_contract.results import ProgressEvent, SimResult
 from telasto.sim_contract.rig import Type1Rig
 from telasto.sim_contract.settings import SimSettings
+from testkit.rigs import contact, thesis_like_rig
 
 RAMP_END_S = 1.0  # the test rig's controller reaches the target speed along its initial step by then
 

@@ -6,8 +6,8 @@ import math
 
 import numpy as np
 import pytest
-from sim_rigs import thesis_like_rig
 from telasto.sim.wrapper import Holder, WrapError, hull_path, place_joints, wrap_track
+from testkit.rigs import thesis_like_rig
 
 
 def belt_length(d: float, r1: float, r2: float) -> float:

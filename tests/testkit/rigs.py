@@ -1,9 +1,12 @@
-"""Test data for the simulation core: a type-1 rig built from the thesis numbers (hardpoints, Table 1).
+"""The one rig factory of the tests: a type-1 rig built from the thesis numbers (hardpoints, Table 1).
 
-The library's ``thesis_type1_rig()`` is the product's source of the seeded sled; this local rig keeps the
-sim tests independent of the library and the database. Side view (x rearward, z up), SI."""
+The library's ``thesis_type1_rig()`` is the product's source of the seeded sled; this rig keeps the sim and
+queue tests independent of the library and the database. Side view (x rearward, z up), SI.
+``named`` gives it another assembly name and hash (the queue tests steer the fake runner by name)."""
 
 from __future__ import annotations
+
+import hashlib
 
 from telasto.sim_contract.rig import (
     ContactParams,
@@ -144,3 +147,9 @@ def thesis_like_rig(
             step_end_s=1.0,
         ),
     )
+
+
+def named(name: str, rig: Type1Rig | None = None) -> Type1Rig:
+    """``rig`` (default ``thesis_like_rig()``) as assembly ``name``, its hash the sha256 of the name."""
+    digest = hashlib.sha256(name.encode()).hexdigest()
+    return (rig or thesis_like_rig()).model_copy(update={"assembly_name": name, "assembly_hash": digest})
