@@ -1,4 +1,4 @@
-"""What a worker runs: by default ``telasto.sim.run.simulate``; any callable with its signature can stand in.
+"""What a worker runs: a ``Runner`` injected by telasto (``telasto.jobs_glue.simulate_runner``) or a stand-in.
 
 The protocols below restate the simulation contract (docs/CONTRACTS.md, "sim") as far as the queue needs it;
 settings and rigs are built with the contract itself (``telasto.sim_contract``: no solver needed).
@@ -37,17 +37,6 @@ SettingsBuilder = Callable[[dict[str, Any]], Any]
 RigBuilder = Callable[[dict[str, Any]], Any]
 
 
-def simulate_runner(rig: Any, settings: Any, on_progress: ProgressCallback) -> Any:
-    """The real simulation (imported lazily: Exudyn is only needed where jobs actually run)."""
-    from telasto.sim.run import simulate
-
-    if isinstance(rig, VehicleRig):  # type 2/3: the full vehicle (docs/vehicle.md)
-        from telasto.sim.vehicle.run import simulate_vehicle
-
-        return simulate_vehicle(rig, settings, on_progress)
-    return simulate(rig, settings, on_progress)
-
-
 def build_sim_settings(settings: dict[str, Any]) -> Any:
     return SimSettings(**settings)
 
@@ -61,7 +50,7 @@ def load_callable(spec: str) -> Callable[..., Any]:
     module_name, sep, attribute = spec.partition(":")
     if not sep or not module_name or not attribute:
         raise ValueError(f"runner {spec!r}: expected 'package.module:function'")
-    target = getattr(importlib.import_module(module_name), attribute, None)
+    target: Callable[..., Any] | None = getattr(importlib.import_module(module_name), attribute, None)
     if not callable(target):
         raise ValueError(f"runner {spec!r}: {attribute!r} is not a callable of {module_name}")
     return target

@@ -28,7 +28,8 @@ def xz(sub: ResolvedSubsystem, hardpoint: str) -> Point2:
 
 def xyz(sub: ResolvedSubsystem, hardpoint: str) -> np.ndarray:
     xz(sub, hardpoint)  # the same missing-hardpoint error
-    return np.array(sub.hardpoints_mm[hardpoint], dtype=float) / MM_PER_M
+    point_m: np.ndarray = np.array(sub.hardpoints_mm[hardpoint], dtype=float) / MM_PER_M
+    return point_m
 
 
 def param(sub: ResolvedSubsystem, name: str) -> float:
@@ -134,7 +135,8 @@ def _closing_direction(sub: ResolvedSubsystem, base: str, follower: str, at: np.
         ends = (spring.i_at, cast(str, spring.j_at))
         u, d = (np.array(xz(sub, n)) for n in (ends if spring.part_i == base else ends[::-1]))
         rate = float((v_b + omega * _cross_z(d - b)) @ (d - u)) / float(np.linalg.norm(d - u))
-        return -math.copysign(1.0, rate) * _cross_z(at - a) / float(np.linalg.norm(at - a))
+        direction: np.ndarray = -math.copysign(1.0, rate) * _cross_z(at - a) / float(np.linalg.norm(at - a))
+        return direction
     raise ResolutionError(
         where,
         "coincident stop points need a four-bar (arm, swing, rails, pull truss) with a spring between "

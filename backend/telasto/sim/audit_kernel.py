@@ -21,11 +21,12 @@ from telasto.sim.kernel_base import S_BUFFER, S_COUNT0
 @njit(cache=True, inline="always")
 def _work(rec_f: np.ndarray, b: int, row: int, i: int, v_prev: np.ndarray, v: np.ndarray) -> float:
     """Logged force row ``row`` of buffer b dotted with v_prev + v at the node's first index i."""
-    return (
+    work: float = (
         rec_f[b, row, 0] * (v_prev[i] + v[i])
         + rec_f[b, row, 1] * (v_prev[i + 1] + v[i + 1])
         + rec_f[b, row, 2] * (v_prev[i + 2] + v[i + 2])
     )
+    return work
 
 
 @njit(cache=True)

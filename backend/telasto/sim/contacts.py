@@ -167,7 +167,7 @@ def add_general_contact(
             contactDamping=lin.damping_ns_per_m,
             frictionMaterialIndex=MAT_WHEEL,
         )
-    _add_sprocket_spheres(mbs, gc, rig, holder_markers, phase, r_j)
+    add_sprocket_spheres(mbs, gc, rig, holder_markers, phase, r_j)
     _add_rail_meshes(mbs, gc, rig, wrap, ground, r_j)
     lo = np.min(wrap.joints, axis=0) - 0.3
     hi = np.max(wrap.joints, axis=0) + 0.3
@@ -176,7 +176,7 @@ def add_general_contact(
     return gc
 
 
-def _add_sprocket_spheres(mbs: Any, gc: Any, rig: Type1Rig, markers: dict[str, Any], phase: float, r_j: float) -> None:
+def add_sprocket_spheres(mbs: Any, gc: Any, rig: Type1Rig, markers: dict[str, Any], phase: float, r_j: float) -> None:
     """The rim the belt rests on and one sphere per tooth (knob) on the pitch circle."""
     s = rig.sprocket
     lin = linear_contact(s.contact)

@@ -28,6 +28,7 @@ from telasto.sim.chain import (
 )
 from telasto.sim.connection import ConnectionLaw, scaled_law
 from telasto.sim.engine import eii, exu
+from telasto.sim.indices import LoadIndex, MarkerIndex, NodeIndex, ObjectIndex, SensorIndex
 from telasto.sim.refine import refined_rig
 from telasto.sim.track_element import BearingLoss, Holders, TrackElement, add_track_element
 from telasto.sim.wrapper import TrackWrap, WrapError, rail_direction, static_stretch_m, wrap_track
@@ -54,11 +55,11 @@ class BuiltModel:
     settings: SimSettings
     wrap: TrackWrap
     law: ConnectionLaw
-    segment_nodes: list[Any]
-    holder_nodes: dict[str, Any]
-    sprocket_node: Any
-    torque_load: Any
-    sensors: dict[str, Any]
+    segment_nodes: list[NodeIndex]
+    holder_nodes: dict[str, NodeIndex]
+    sprocket_node: NodeIndex
+    torque_load: LoadIndex
+    sensors: dict[str, SensorIndex]
     general_contact: Any
     segment_reference: np.ndarray
     notes: list[str] = field(default_factory=list)
@@ -73,9 +74,11 @@ class BuiltModel:
         if joints is not None and isinstance(element, TrackElement) and element.branches.shape[1] > 0:
             nb = element.branches.shape[1]
             sigma = element.memory[1, np.asarray(joints), 3 : 3 + nb].sum(axis=-1)
-            return element.chain[1] * np.asarray(stretch_m) + sigma
+            force: np.ndarray = element.chain[1] * np.asarray(stretch_m) + sigma
+            return force
         if self.longitudinal_stiffness_n_per_m is not None:
-            return self.longitudinal_stiffness_n_per_m * np.asarray(stretch_m)
+            linear: np.ndarray = self.longitudinal_stiffness_n_per_m * np.asarray(stretch_m)
+            return linear
         return self.law.longitudinal_force_array_n(np.asarray(stretch_m))
 
 
@@ -212,11 +215,11 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     mbs = system.AddSystem()
     law, notes = effective_law(rig, settings)
     ground = mbs.AddObject(eii.ObjectGround(referencePosition=[0, 0, 0]))
-    segments, seg_markers, reference = _add_segments(mbs, rig, wrap)
+    segments, seg_markers, reference = add_segments(mbs, rig, wrap)
     compiled_chain = compiled_chain_params(rig, settings, law)
     force_law = None if compiled_chain is not None else add_connections(mbs, rig, settings, law, seg_markers)
     holders, holder_markers, bearings = _add_holders(mbs, rig, wrap, ground)
-    torque_load = _coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
+    torque_load = coordinate_load(mbs, holders["sprocket"], 2, 0.0)  # the drive torque about the axle, Nm
     if settings.track_element == "compiled":  # joints (isotropic), contacts and the segments' weight
         ground_marker = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localPosition=[0.0, 0.0, 0.0]))
         wheels = {w.name: holder_markers[w.name] for w in rig.wheels}
@@ -234,7 +237,7 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
         # gravity as coordinate loads on the segments' vertical coordinate: same force, cheaper than mass loads
         weight = rig.track.segment_mass_kg * rig.gravity_m_s2
         for node in segments[0]:
-            _coordinate_load(mbs, node, 1, -weight)
+            coordinate_load(mbs, node, 1, -weight)
         contact = ct.add_general_contact(mbs, rig, wrap, ground, seg_markers, holder_markers, phase)
     sensors = _add_sensors(mbs, rig, holders, bearings)
     mbs.Assemble()
@@ -260,12 +263,18 @@ def build_model(rig: Type1Rig, settings: SimSettings) -> BuiltModel:
     )
 
 
-def _add_segments(
+def add_segments(
     mbs: Any, rig: Type1Rig, wrap: TrackWrap
-) -> tuple[tuple[list[Any], list[Any]], list[tuple[Any, Any]], np.ndarray]:
-    """Segment nodes and bodies at the wrapped poses; markers at the front (-p/2) and rear (+p/2) joints."""
+) -> tuple[tuple[list[NodeIndex], list[ObjectIndex]], list[tuple[MarkerIndex, MarkerIndex]], np.ndarray]:
+    """Add one rigid 2D node and body per track segment at the wrapped poses (world side view: x, z in m, the
+    angle in rad) and its joint markers at the front (-p/2) and rear (+p/2) ends, in the body frame.
+
+    Returns ((nodes, bodies), [(front, rear) marker per segment], the poses as an (N, 3) array). Builder step
+    shared with the full vehicle (``sim/vehicle/model.py``)."""
     half = 0.5 * rig.track.pitch_m
-    nodes, bodies, markers = [], [], []
+    nodes: list[NodeIndex] = []
+    bodies: list[ObjectIndex] = []
+    markers: list[tuple[MarkerIndex, MarkerIndex]] = []
     for x, z, angle in wrap.segment_poses:
         node = mbs.AddNode(
             eii.NodeRigidBody2D(
@@ -285,23 +294,29 @@ def _add_segments(
     return (nodes, bodies), markers, np.array(wrap.segment_poses, dtype=float)
 
 
-def _coordinate_load(mbs: Any, node: Any, coordinate: int, load: float) -> Any:
-    """A constant generalized force on one node coordinate (N along X/Y, Nm about Z)."""
+def coordinate_load(mbs: Any, node: NodeIndex, coordinate: int, load: float) -> LoadIndex:
+    """Add a constant generalized force on one coordinate of ``node`` (0, 1: N along world X, Y; 2: Nm about Z);
+    returns the load's index (its value can be changed later, e.g. the drive torque)."""
     marker = mbs.AddMarker(eii.MarkerNodeCoordinate(nodeNumber=node, coordinate=coordinate))
-    return mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
+    load_index: LoadIndex = mbs.AddLoad(eii.LoadCoordinate(markerNumber=marker, load=load))
+    return load_index
 
 
-def _bearing_damping(mass_kg: float) -> float:
+def bearing_damping(mass_kg: float) -> float:
+    """Damping coefficient (N s/m) of a bearing spring holding ``mass_kg``: ``BEARING_DAMPING_RATIO`` of the
+    critical damping at ``BEARING_STIFFNESS_N_PER_M``. The loss budget uses it to book the same dampers."""
     return 2.0 * BEARING_DAMPING_RATIO * math.sqrt(BEARING_STIFFNESS_N_PER_M * mass_kg)
 
 
-def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -> tuple[BearingLoss, ...]:
+def bearing_losses(
+    rig: Type1Rig, markers: dict[str, MarkerIndex], ground_marker: MarkerIndex
+) -> tuple[BearingLoss, ...]:
     """The holders' bearings as the loss budget sees them (the same dampers and friction ``_add_holders`` adds):
     isotropic bearing dampers, the tensioner's damper along the rail, bearing friction torques."""
-    c_sprocket = _bearing_damping(rig.sprocket.mass_kg)
+    c_sprocket = bearing_damping(rig.sprocket.mass_kg)
     out = [BearingLoss("sprocket", markers["sprocket"], ground_marker, c_sprocket, c_sprocket)]
     for w in rig.wheels:
-        c = _bearing_damping(w.mass_kg)
+        c = bearing_damping(w.mass_kg)
         loss = BearingLoss(
             w.name,
             markers[w.name],
@@ -324,8 +339,8 @@ def bearing_losses(rig: Type1Rig, markers: dict[str, Any], ground_marker: Any) -
 
 
 def _add_holders(
-    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any
-) -> tuple[dict[str, Any], dict[str, Any], dict[str, Any]]:
+    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: ObjectIndex
+) -> tuple[dict[str, NodeIndex], dict[str, MarkerIndex], dict[str, ObjectIndex]]:
     """Sprocket and wheel bodies on bearing springs; the rear idler on the tensioner; bearing friction."""
     items = [("sprocket", rig.sprocket.center, rig.sprocket.mass_kg, rig.sprocket.inertia_kgm2, 0.0, False)]
     items += [(w.name, w.center, w.mass_kg, w.inertia_kgm2, w.bearing_torque_nm, w.on_tensioner) for w in rig.wheels]
@@ -334,7 +349,9 @@ def _add_holders(
             nodeNumber=mbs.AddNode(eii.NodePointGround(referenceCoordinates=[0, 0, 0])), coordinate=0
         )
     )
-    nodes, markers, bearings = {}, {}, {}
+    nodes: dict[str, NodeIndex] = {}
+    markers: dict[str, MarkerIndex] = {}
+    bearings: dict[str, ObjectIndex] = {}  # the bearing springs (and the tensioner's slider)
     for name, center, mass, inertia, bearing_torque, on_tensioner in items:
         cx, cz = wrap.idler_center if on_tensioner else center
         node = mbs.AddNode(eii.NodeRigidBody2D(referenceCoordinates=[cx, cz, 0.0]))
@@ -344,7 +361,7 @@ def _add_holders(
             bearings[name] = _add_tensioner(mbs, rig, wrap, ground, marker, mass)
         else:
             anchor = mbs.AddMarker(eii.MarkerBodyPosition(bodyNumber=ground, localPosition=[cx, cz, 0.0]))
-            c = _bearing_damping(mass)
+            c = bearing_damping(mass)
             bearings[name] = mbs.AddObject(
                 eii.ObjectConnectorCartesianSpringDamper(
                     markerNumbers=[anchor, marker],
@@ -367,7 +384,9 @@ def _add_holders(
     return nodes, markers, bearings
 
 
-def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker: Any, mass: float) -> Any:
+def _add_tensioner(
+    mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: ObjectIndex, marker: MarkerIndex, mass: float
+) -> ObjectIndex:
     """Slider spring along the rail direction (stiff across it) plus the preload that balances the track."""
     e = rail_direction(rig)
     rotation = np.array([[e[0], -e[1], 0.0], [e[1], e[0], 0.0], [0.0, 0.0, 1.0]])
@@ -376,10 +395,10 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     ht[:2, 3] = wrap.idler_center
     anchor = mbs.AddMarker(eii.MarkerBodyRigid(bodyNumber=ground, localHT=ht))
     t = rig.tensioner
-    c_across = _bearing_damping(mass)
+    c_across = bearing_damping(mass)
     stiffness = np.diag([t.stiffness_n_per_m, BEARING_STIFFNESS_N_PER_M, 0.0, 0.0, 0.0, 0.0])
     damping = np.diag([t.damping_ns_per_m, c_across, 0.0, 0.0, 0.0, 0.0])
-    spring = mbs.AddObject(
+    spring: ObjectIndex = mbs.AddObject(
         eii.ObjectConnectorRigidBodySpringDamper(markerNumbers=[anchor, marker], stiffness=stiffness, damping=damping)
     )
     mbs.AddLoad(
@@ -390,11 +409,13 @@ def _add_tensioner(mbs: Any, rig: Type1Rig, wrap: TrackWrap, ground: Any, marker
     return spring
 
 
-def _add_sensors(mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dict[str, Any]) -> dict[str, Any]:
+def _add_sensors(
+    mbs: Any, rig: Type1Rig, holders: dict[str, NodeIndex], bearings: dict[str, ObjectIndex]
+) -> dict[str, SensorIndex]:
     """Named, internally stored sensors: sprocket speed and the bearing (= contact) force of every holder."""
     ovt = exu.OutputVariableType
     idler = next((w.name for w in rig.wheels if w.on_tensioner), None)
-    sensors = {
+    sensors: dict[str, SensorIndex] = {
         "sprocket_angular_velocity": mbs.AddSensor(
             eii.SensorNode(
                 nodeNumber=holders["sprocket"],
@@ -412,6 +433,3 @@ def _add_sensors(mbs: Any, rig: Type1Rig, holders: dict[str, Any], bearings: dic
             eii.SensorObject(objectNumber=connector, outputVariableType=variable, storeInternal=True, writeToFile=False)
         )
     return sensors
-
-
-_add_connections = add_connections  # the name other model builders (sim/vehicle) import

@@ -79,7 +79,8 @@ def _stretch(poses: np.ndarray, k: int, half_pitch_m: float) -> float:
     cb, sb = math.cos(poses[b, 2]), math.sin(poses[b, 2])
     dx = (poses[b, 0] - half_pitch_m * cb) - (poses[k, 0] + half_pitch_m * ca)
     dy = (poses[b, 1] - half_pitch_m * sb) - (poses[k, 1] + half_pitch_m * sa)
-    return dx * ca + dy * sa
+    stretch: float = dx * ca + dy * sa
+    return stretch
 
 
 # the rows of ``path_rows``: one per wrap-path piece (``wrap_path.PathPiece``)

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, _bearing_damping
+from telasto.sim.model import BEARING_STIFFNESS_N_PER_M, bearing_damping
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle.joints import FRONT_STOP_LEVER_M, JOINT_STIFFNESS_N_PER_M, effective_mass_kg
 from telasto.sim.vehicle.road import RoadLaw
@@ -142,7 +142,7 @@ def build_rows(model: Any) -> AuditRows:
     for j in rig.joints:
         light = min(effective_mass_kg(rig, j.body_i, j.at), effective_mass_kg(rig, j.body_j, j.at))
         bushings.append(
-            row(j.body_i, j.at, j.body_j, j.at, _bearing_damping(light), "linkage_bushings", JOINT_STIFFNESS_N_PER_M)
+            row(j.body_i, j.at, j.body_j, j.at, bearing_damping(light), "linkage_bushings", JOINT_STIFFNESS_N_PER_M)
         )
     lines = _line_rows(rig, row)
     sliders = [_front_slider(rig, idx, cms, row.slots("front_damper")), *_tensioner_spring(model, idx, cms)]
@@ -162,7 +162,7 @@ def _front_slider(rig: VehicleRig, idx: dict[str, int], cms: dict[str, np.ndarra
     """The front slider as ``model._add_front`` builds it: anchor preload/k below the ski centre."""
     f = rig.front
     anchor = np.array(f.center) - np.array([0.0, f.preload_n / f.wheel_rate_n_per_m]) - cms[CHASSIS]
-    c_x = _bearing_damping(f.mass_kg)
+    c_x = bearing_damping(f.mass_kg)
     return [
         idx[CHASSIS],
         anchor[0],
@@ -242,7 +242,7 @@ def log_capacity(rows: AuditRows, n_segments: int) -> int:
     two per segment (the snow's pressure and shear, or the road's normal and friction force) and two for the
     front wheel on a road. Exact: the log cannot overflow."""
     connectors = rows.bushings.shape[0] + rows.lines.shape[0] + rows.sliders.shape[0]
-    return 2 * connectors + rows.loads.shape[0] + 2 * (n_segments + 1)
+    return int(2 * connectors + rows.loads.shape[0] + 2 * (n_segments + 1))
 
 
 def kinetic_and_gravity_j(model: Any, ref: np.ndarray, q: np.ndarray, qt: np.ndarray) -> float:

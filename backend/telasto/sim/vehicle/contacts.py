@@ -56,7 +56,7 @@ def add_vehicle_contact(
             contactDamping=lin.damping_ns_per_m,
             frictionMaterialIndex=ct.MAT_WHEEL,
         )
-    ct._add_sprocket_spheres(mbs, gc, ts, {"sprocket": handles["sprocket"]}, phase, r_j)  # noqa: SLF001
+    ct.add_sprocket_spheres(mbs, gc, ts, {"sprocket": handles["sprocket"]}, phase, r_j)
     _add_rail_strips(gc, rig, wrap, handles["rails"], handles["rails_cm"], r_j)
     lo, hi = box
     cells = max(8, int((hi[0] - lo[0]) / SEARCH_CELL_M))

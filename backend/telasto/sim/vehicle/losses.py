@@ -30,7 +30,7 @@ import numpy as np
 
 from telasto.sim.kernel_base import new_log
 from telasto.sim.losses import LossAudit
-from telasto.sim.model import BEARING_FRICTION_ZONE_RAD_S, _bearing_damping
+from telasto.sim.model import BEARING_FRICTION_ZONE_RAD_S, bearing_damping
 from telasto.sim.track_element import BearingLoss
 from telasto.sim.vehicle import loss_kernel as lk
 from telasto.sim.vehicle import snow_kernel as sk
@@ -57,11 +57,11 @@ def vehicle_bearings(
     carrying body (``frame(body, point, direction=None)``: a rigid marker on it)."""
     ts = rig.track_system
     carrier = dict(rig.wheel_bodies)
-    c_sprocket = _bearing_damping(ts.sprocket.mass_kg)
+    c_sprocket = bearing_damping(ts.sprocket.mass_kg)
     out = [BearingLoss("sprocket", sprocket_marker, frame(CHASSIS, ts.sprocket.center), c_sprocket, c_sprocket)]
     for w in ts.wheels:
         center = np.array(wrap.idler_center if w.on_tensioner else w.center)
-        c = _bearing_damping(w.mass_kg)
+        c = bearing_damping(w.mass_kg)
         torque, zone = w.bearing_torque_nm, BEARING_FRICTION_ZONE_RAD_S
         if w.on_tensioner:  # along the rail: the tensioner's damper, in the frame of the anchor turned onto it
             e = np.asarray(rail_direction(ts), dtype=float)
