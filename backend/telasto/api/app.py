@@ -2,8 +2,9 @@
 
 from __future__ import annotations
 
-from collections.abc import AsyncIterator
-from contextlib import AsyncExitStack, asynccontextmanager
+import gc
+from collections.abc import AsyncIterator, Iterator
+from contextlib import AsyncExitStack, asynccontextmanager, contextmanager
 from typing import Any
 
 from fastapi import Depends, FastAPI
@@ -66,6 +67,26 @@ def _start_embedded_services(app: FastAPI, settings: Settings, stack: AsyncExitS
         stack.callback(viewer.stop)
 
 
+@contextmanager
+def frozen_start_up_heap() -> Iterator[None]:
+    """Keep the objects that exist once the app has started (modules, functions, models: ~270 000) out of the
+    garbage collector's full collections while it serves, and give them back when it stops.
+
+    Why: a full (generation 2) collection walks every tracked object and holds the GIL throughout, stopping
+    the event loop and every request thread. With the start-up heap in it, each one took 190-390 ms on the
+    2-core machine under the load benchmark, every ~10 s, and took longer as the served objects piled up: the
+    reads' p99 grew with the round's length. ``gc.freeze`` moves the heap to a permanent generation that no
+    collection visits; the objects made while serving are still collected as before. Garbage first, so that
+    none is frozen for good; ``unfreeze`` at the stop so that apps made and stopped in one process (tests)
+    leave nothing behind."""
+    gc.collect()
+    gc.freeze()
+    try:
+        yield
+    finally:
+        gc.unfreeze()
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the app. Start-up work runs in the lifespan, so importing or constructing the app is cheap."""
     settings = settings or get_settings()
@@ -76,6 +97,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             if settings.prepare_database:
                 _prepare_database(settings)
             _start_embedded_services(app, settings, stack)
+            stack.enter_context(frozen_start_up_heap())  # last: after the start-up's own imports and objects
             yield
 
     app = FastAPI(
