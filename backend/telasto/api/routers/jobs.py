@@ -193,6 +193,10 @@ def _live_events(request: Request) -> LiveEvents:
 
 
 STREAM_THREADS = 4
+# A stream hands the event loop back after sending this much of a batch. Why: sending does not wait unless the
+# socket pushes back, so a catch-up batch (500 events with their pose frames, megabytes) went out in one go,
+# and twenty pages opening at once kept every other request waiting behind their catch-ups.
+SEND_SLICE_CHARS = 64 * 1024
 _STREAM_LIMITERS: weakref.WeakKeyDictionary[asyncio.AbstractEventLoop, anyio.CapacityLimiter] = (
     weakref.WeakKeyDictionary()
 )
@@ -248,11 +252,16 @@ async def _event_stream(
         outage_s = 0.0
         if exhausted:
             return
+        unpaused = 0
         for event in events:
             seq = event["seq"]
             yield event["text"]
             if _is_final(event):
                 return
+            unpaused += len(event["text"])
+            if unpaused >= SEND_SLICE_CHARS:  # a catch-up batch: let the other requests in between
+                unpaused = 0
+                await asyncio.sleep(0)
         if events:
             idle_s = 0.0
             continue

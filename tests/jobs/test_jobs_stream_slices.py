@@ -1,0 +1,58 @@
+"""An event stream sends a large batch (a page's catch-up) in slices, handing the event loop back in between.
+
+Sending does not wait unless the socket pushes back: before, a catch-up batch of megabytes went out in one go
+and twenty pages opening at once held every other request behind theirs. Checked by what runs in between, not
+by a time."""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Any, cast
+
+from sqlalchemy.orm import Session, sessionmaker
+from telasto.api.live_events import LiveEvents, sse_frame
+from telasto.api.routers import jobs as jobs_router
+from telasto.auth.access import SYSTEM_SCOPE
+
+FRAME_CHARS = 100_000  # a pose event of a few hundred frames
+
+
+class CatchUpBatch:
+    """Stands in for ``LiveEvents``: ten large events, then the final state."""
+
+    def batch(self, session: Session, job_id: int, seq: int) -> tuple[str, int, list[dict[str, Any]]]:
+        frames = [
+            {"seq": i, "kind": "poses", "data": None, "text": f"id: {i}\nevent: poses\ndata: {'0' * FRAME_CHARS}\n\n"}
+            for i in range(1, 11)
+        ]
+        frames.append(sse_frame(11, "state", {"state": "succeeded"}))
+        return "succeeded", 11, [frame for frame in frames if frame["seq"] > seq]
+
+
+async def ticks_at_each_event() -> list[int]:
+    """How often another task (another request) got the loop before each event of the stream was sent."""
+    ticks = 0
+
+    async def other_request() -> None:
+        nonlocal ticks
+        while True:
+            ticks += 1
+            await asyncio.sleep(0)
+
+    other = asyncio.create_task(other_request())
+    live = cast(LiveEvents, CatchUpBatch())
+    access = jobs_router.StreamAccess(SYSTEM_SCOPE)
+    seen = []
+    try:
+        async for _text in jobs_router._event_stream(live, sessionmaker(), access, job_id=1, after=0):
+            seen.append(ticks)
+    finally:
+        other.cancel()
+    return seen
+
+
+def test_a_catch_up_batch_lets_other_requests_run_between_its_large_events() -> None:
+    assert FRAME_CHARS >= jobs_router.SEND_SLICE_CHARS
+    seen = asyncio.run(ticks_at_each_event())
+    assert len(seen) == 11, "every event was sent, the final state last"
+    assert all(later > earlier for earlier, later in zip(seen[:10], seen[1:10], strict=False)), seen
