@@ -102,7 +102,8 @@ async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Reco
     """One SSE stream held open; its time to the first event is recorded, and every event counted."""
     started = time.monotonic()
     try:
-        async with client.stream("GET", f"/api/jobs/{job_id}/events", timeout=30) as stream:
+        url = f"/api/jobs/{job_id}/events?poses=latest"  # as the run page asks (run.js)
+        async with client.stream("GET", url, timeout=30) as stream:
             first = True
             async for line in stream.aiter_lines():
                 if line.startswith("data: "):

@@ -129,3 +129,10 @@ def test_events_stream_live_and_late_clients_catch_up(client: TestClient, sessio
     assert late == live[3:]
     assert parse_sse(client.get(f"/api/jobs/{job['id']}/events", params={"after": live[-1]["seq"]}).text) == []
     assert client.get("/api/jobs/31337/events").status_code == 404
+    # The run page's catch-up (poses=latest): every event but the poses, of which only the newest.
+    thin = parse_sse(client.get(f"/api/jobs/{job['id']}/events", params={"poses": "latest"}).text)
+    poses = [event for event in live if event["kind"] == "poses"]
+    assert len(poses) > 1, "the fake run flushes poses more than once"
+    assert thin == [event for event in live if event["kind"] != "poses" or event == poses[-1]]
+    bad = client.get(f"/api/jobs/{job['id']}/events", params={"poses": "some"})
+    assert bad.status_code == 422 and "poses" in bad.text

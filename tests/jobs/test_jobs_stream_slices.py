@@ -29,6 +29,13 @@ class CatchUpBatch:
         return "succeeded", 11, [frame for frame in frames if frame["seq"] > seq]
 
 
+async def sent_kinds(latest_poses: bool) -> list[tuple[int, str]]:
+    live = cast(LiveEvents, CatchUpBatch())
+    access = jobs_router.StreamAccess(SYSTEM_SCOPE)
+    stream = jobs_router._event_stream(live, sessionmaker(), access, 1, 0, latest_poses=latest_poses)
+    return [(int(text.split()[1]), text.split()[3]) async for text in stream]
+
+
 async def ticks_at_each_event() -> list[int]:
     """How often another task (another request) got the loop before each event of the stream was sent."""
     ticks = 0
@@ -56,3 +63,8 @@ def test_a_catch_up_batch_lets_other_requests_run_between_its_large_events() -> 
     seen = asyncio.run(ticks_at_each_event())
     assert len(seen) == 11, "every event was sent, the final state last"
     assert all(later > earlier for earlier, later in zip(seen[:10], seen[1:10], strict=False)), seen
+
+
+def test_a_stream_asking_for_the_latest_poses_skips_the_older_ones_of_a_batch() -> None:
+    assert asyncio.run(sent_kinds(latest_poses=False)) == [(i, "poses") for i in range(1, 11)] + [(11, "state")]
+    assert asyncio.run(sent_kinds(latest_poses=True)) == [(10, "poses"), (11, "state")]

@@ -71,7 +71,8 @@ function noteVehicle() {
 }
 
 function follow() {
-  source = new EventSource(`/api/jobs/${jobId}/events?after=${record.lastSeq}`);
+  // The page draws no poses (the 3D view reads them itself): of a catch-up it needs only the newest.
+  source = new EventSource(`/api/jobs/${jobId}/events?after=${record.lastSeq}&poses=latest`);
   // The server names each event by its kind (event: samples ...); unnamed events arrive as "message".
   const handle = (message) => {
     const event = JSON.parse(message.data);

@@ -11,7 +11,7 @@ import time
 import weakref
 from collections.abc import AsyncIterator
 from dataclasses import dataclass, replace
-from typing import Annotated, Any
+from typing import Annotated, Any, Literal
 
 import anyio
 import anyio.to_thread
@@ -226,12 +226,25 @@ def _fetch_events(
     return events, exhausted
 
 
+def latest_poses_only(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
+    """The batch without its ``poses`` events but the last one (a catch-up of a run's history carries one
+    every flush, megabytes of frames a page that only shows the newest pose does not need). The batch's last
+    event is always kept, so the stream's seq still reaches the batch's end."""
+    last = max((i for i, event in enumerate(events) if event["kind"] == "poses"), default=-1)
+    return [event for i, event in enumerate(events) if event["kind"] != "poses" or i == last]
+
+
 def _is_final(event: dict[str, Any]) -> bool:
     return event["kind"] == "state" and event["data"].get("state") in FINAL_STATES
 
 
 async def _event_stream(
-    live: LiveEvents, sessions: sessionmaker[Session], access: StreamAccess, job_id: int, after: int
+    live: LiveEvents,
+    sessions: sessionmaker[Session],
+    access: StreamAccess,
+    job_id: int,
+    after: int,
+    latest_poses: bool = False,
 ) -> AsyncIterator[str]:
     seq, idle_s, outage_s = after, 0.0, 0.0
     while True:
@@ -253,7 +266,7 @@ async def _event_stream(
         if exhausted:
             return
         unpaused = 0
-        for event in events:
+        for event in latest_poses_only(events) if latest_poses else events:
             seq = event["seq"]
             yield event["text"]
             if _is_final(event):
@@ -281,6 +294,10 @@ def job_events(
     principal: PrincipalDep,
     after: Annotated[int, Query(ge=0, le=MAX_DB_INT)] = 0,
     last_event_id: Annotated[int | None, Header(alias="Last-Event-ID", ge=0, le=MAX_DB_INT)] = None,
+    poses: Annotated[
+        Literal["all", "latest"],
+        Query(description="`latest`: of each batch read (a catch-up reads 500 events), only its last poses event"),
+    ] = "all",
 ) -> StreamingResponse:
     """Server-sent events after seq ``after`` (or a client's Last-Event-ID) to the final state."""
     interface.get(session, job_id)
@@ -293,5 +310,6 @@ def job_events(
     # Give the request's connection back now: a stream lasts minutes, and twenty of them must not hold the
     # pool (nor a connection a database restart kills under the open response).
     session.rollback()
-    stream = _event_stream(_live_events(request), session_factory(engine), access, job_id, start)
+    live = _live_events(request)
+    stream = _event_stream(live, session_factory(engine), access, job_id, start, latest_poses=poses == "latest")
     return StreamingResponse(stream, media_type="text/event-stream", headers=headers)
