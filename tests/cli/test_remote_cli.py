@@ -36,16 +36,9 @@ STUDY = {
 OWN_TREE = os.pathsep.join(str(REPO / part) for part in ("backend", "jobs", ""))
 
 
-class OwnTreeTopology(Topology):
-    """The topology with this checkout's packages first on the path (not an installed copy of another)."""
-
-    def env(self) -> dict[str, str]:
-        return {**super().env(), "PYTHONPATH": OWN_TREE}
-
-
 @pytest.fixture(scope="module")
 def team(cli_postgres_url: str, cli_queue_url: str, tmp_path_factory: pytest.TempPathFactory) -> Iterator[Topology]:
-    topology = OwnTreeTopology(cli_postgres_url, cli_queue_url, tmp_path_factory.mktemp("team"))
+    topology = Topology(cli_postgres_url, cli_queue_url, tmp_path_factory.mktemp("team"))
     try:
         topology.start_api()
         topology.start_worker()
