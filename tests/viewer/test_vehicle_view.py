@@ -18,10 +18,10 @@ from telasto.sim.wrapper import wrap_track
 from telasto.sim_contract.results import SimResult
 from telasto.sim_contract.settings import SimSettings
 from telasto.sim_contract.vehicle_rig import VehicleRig
-from telasto.viewer import vehicle_geometry as vg
-from telasto.viewer import vehicle_ground
 from telasto.viewer.runs import RunRecord
-from telasto.viewer.vehicle_scene import VehicleScene
+from telasto.viewer.vehicle import geometry as vg
+from telasto.viewer.vehicle import ground as vehicle_ground
+from telasto.viewer.vehicle.scene import VehicleScene
 from testkit.browser_tools import free_port
 
 END_S = 0.4

@@ -21,8 +21,8 @@ from telasto.viewer.runs import RunRecord
 from telasto.viewer.scene import AssemblyScene
 from telasto.viewer.selection import Selection
 from telasto.viewer.source import ApiSource, SourceError
-from telasto.viewer.vehicle_ground import is_road, travel_m
-from telasto.viewer.vehicle_scene import CAMERA_LOOK_AT, CAMERA_POSITION, VehicleScene
+from telasto.viewer.vehicle.ground import is_road, travel_m
+from telasto.viewer.vehicle.scene import CAMERA_LOOK_AT, CAMERA_POSITION, VehicleScene
 from telasto.viewer.wrap import wrap_for_view
 
 TICK_S = 1.0 / 30.0

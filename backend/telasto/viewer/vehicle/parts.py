@@ -2,7 +2,7 @@
 
 Scene paths mirror the assembly: ``/chassis``, ``/rear_suspension/<link>`` (arms, swings, pull truss),
 ``/rear_suspension/rails``, ``/rear_suspension/<wheel>``, ``/drive_sprocket``, ``/front_suspension/<part>``,
-``/rear_suspension/springs``. Every drawing is in its body's local frame (``vehicle_geometry``).
+``/rear_suspension/springs``. Every drawing is in its body's local frame (``geometry``).
 """
 
 from __future__ import annotations
@@ -14,8 +14,8 @@ import numpy as np
 from telasto.sim.wrapper import TrackWrap
 from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 from telasto.viewer import geometry
-from telasto.viewer import vehicle_geometry as vg
-from telasto.viewer.vehicle_geometry import BodyDrawing, Part
+from telasto.viewer.vehicle import geometry as vg
+from telasto.viewer.vehicle.geometry import BodyDrawing, Part
 
 
 @dataclass(frozen=True)

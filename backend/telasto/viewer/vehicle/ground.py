@@ -16,9 +16,9 @@ from telasto.sim.vehicle.placement import ground_height_m, place_on_ground
 from telasto.sim.wrapper import TrackWrap, joint_radius_m
 from telasto.sim_contract.vehicle_rig import HardRoad, VehicleRig
 from telasto.viewer import geometry
-from telasto.viewer import vehicle_geometry as vg
 from telasto.viewer.geometry import FloatArray, Mesh
-from telasto.viewer.vehicle_geometry import Part
+from telasto.viewer.vehicle import geometry as vg
+from telasto.viewer.vehicle.geometry import Part
 
 HALF_WIDTH_M = 1.3  # drawn half width of the road / snow field
 DEPTH_M = 0.12  # drawn thickness of the ground slab

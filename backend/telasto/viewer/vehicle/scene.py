@@ -3,7 +3,7 @@
 Nodes: ``/chassis``, ``/rear_suspension/<link|rails|wheel>``, ``/rear_suspension/springs``, ``/drive_sprocket``,
 ``/front_suspension/uprights`` (+ ``wheels``), ``/track/segments`` and ``/ground`` (``road`` + ``markings``, or
 ``snow`` + ``rut``). Every body is a frame moved to its recorded pose; its meshes sit in it (local frame,
-``vehicle_geometry``). "Follow" keeps the vehicle in view: everything is shifted along x by the chassis' travel
+``geometry``). "Follow" keeps the vehicle in view: everything is shifted along x by the chassis' travel
 so far (the ground moves past instead), the camera stays put.
 """
 
@@ -19,10 +19,9 @@ import viser
 from telasto.sim.wrapper import TrackWrap
 from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 from telasto.viewer import geometry
-from telasto.viewer import vehicle_ground as ground
-from telasto.viewer import vehicle_parts as parts
 from telasto.viewer.scene import RUBBER, TRACK_NODE, AtomicFactory
-from telasto.viewer.vehicle_geometry import BodyDrawing
+from telasto.viewer.vehicle import ground, parts
+from telasto.viewer.vehicle.geometry import BodyDrawing
 
 GROUND_NODE = "/ground"
 SPRINGS_NODE = "/rear_suspension/springs"
