@@ -74,20 +74,9 @@ def log_force(
     moment: float,
 ) -> None:
     """Log force (fx, fy) at world (px, py) plus ``moment`` on ``node`` under ``slot`` (when the log is on)."""
-    if node < 0 or rs[S_ON] == 0:
+    if node < 0 or rs[S_ON] == 0:  # checked first: no moment arm computed while the log is off
         return
-    b = rs[S_BUFFER]
-    n = rs[S_COUNT0 + b]
-    if n >= rec_i.shape[1]:
-        rs[S_DROPPED] += 1
-        return
-    rec_i[b, n, 0] = slot
-    rec_i[b, n, 1] = node
-    row = rec_f.shape[1] - rec_i.shape[1] + n
-    rec_f[b, row, 0] = fx
-    rec_f[b, row, 1] = fy
-    rec_f[b, row, 2] = (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment
-    rs[S_COUNT0 + b] = n + 1
+    log_generalized(rec_i, rec_f, rs, slot, node, fx, fy, (px - s[node, 0]) * fy - (py - s[node, 1]) * fx + moment)
 
 
 @njit(cache=True, inline="always")

@@ -34,6 +34,25 @@ SUSPENSION_NODE = "/rear_suspension"
 AtomicFactory = Callable[[], AbstractContextManager[Any]]
 
 
+def add_track_segments(scene: Any, rig: Type1Rig, poses: np.ndarray, visible: bool) -> Any:
+    """The belt's segments as one batched mesh at ``TRACK_NODE``; ``poses`` is N x (x, z, angle) in the side
+    view (m, rad). The vehicle's scene draws its belt with it too."""
+    mesh = geometry.segment_mesh(rig, lugs_down=geometry.lugs_face_down(poses))
+    return scene.add_batched_meshes_simple(
+        TRACK_NODE,
+        mesh.vertices,
+        mesh.faces,
+        batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]),
+        batched_positions=geometry.segment_positions(poses),
+        batched_colors=RUBBER,
+        lod="off",
+        flat_shading=True,
+        visible=visible,
+        cast_shadow=False,
+        receive_shadow=False,
+    )
+
+
 class AssemblyScene:
     """Draws one rig into a viser scene and moves its track segments; one instance per client."""
 
@@ -180,19 +199,6 @@ class AssemblyScene:
         )
 
     def _add_track(self, rig: Type1Rig, poses: np.ndarray) -> None:
-        mesh = geometry.segment_mesh(rig, lugs_down=geometry.lugs_face_down(poses))
-        self._track = self._scene.add_batched_meshes_simple(
-            TRACK_NODE,
-            mesh.vertices,
-            mesh.faces,
-            batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]),
-            batched_positions=geometry.segment_positions(poses),
-            batched_colors=RUBBER,
-            lod="off",
-            flat_shading=True,
-            visible=self._track_visible,
-            cast_shadow=False,
-            receive_shadow=False,
-        )
+        self._track = add_track_segments(self._scene, rig, poses, self._track_visible)
         self._keep(self._track)
         self._segment_count = len(poses)

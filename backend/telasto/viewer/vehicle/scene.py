@@ -19,7 +19,7 @@ import viser
 from telasto.sim.wrapper import TrackWrap
 from telasto.sim_contract.vehicle_rig import CHASSIS, VehicleRig
 from telasto.viewer import geometry
-from telasto.viewer.scene import RUBBER, TRACK_NODE, AtomicFactory
+from telasto.viewer.scene import AtomicFactory, add_track_segments
 from telasto.viewer.vehicle import ground, parts
 from telasto.viewer.vehicle.geometry import BodyDrawing
 
@@ -181,21 +181,5 @@ class VehicleScene:
         self._handles = [h for h in self._handles if str(h.name) != f"{GROUND_NODE}/rut"] + [handle]
 
     def _add_track(self, rig: VehicleRig, poses: np.ndarray) -> None:
-        ts = rig.track_system
-        mesh = geometry.segment_mesh(ts, lugs_down=geometry.lugs_face_down(poses))
-        self._track = self._keep(
-            self._scene.add_batched_meshes_simple(
-                TRACK_NODE,
-                mesh.vertices,
-                mesh.faces,
-                batched_wxyzs=geometry.side_view_wxyz(poses[:, 2]),
-                batched_positions=geometry.segment_positions(poses),
-                batched_colors=RUBBER,
-                lod="off",
-                flat_shading=True,
-                visible=self.track_visible,
-                cast_shadow=False,
-                receive_shadow=False,
-            )
-        )
+        self._track = self._keep(add_track_segments(self._scene, rig.track_system, poses, self.track_visible))
         self.segment_count = len(poses)
