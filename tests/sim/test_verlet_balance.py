@@ -70,6 +70,7 @@ def _logged_work_j(forces: np.ndarray, v: np.ndarray, step_s: float) -> float:
         rs[S_COUNT0 + b] = 1
         v_j = np.array([v[j], 0.0, 0.0])
         settle_step(rec_i, rec_f, rs, idx, v_prev, v_j, 0.25 * step_s if j > 0 else 0.0, energy)
+        v_prev[:] = v_j  # the caller's part, after all its logs (settle_step's contract)
     return float(energy[0])
 
 

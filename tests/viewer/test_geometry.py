@@ -74,11 +74,14 @@ def test_sprocket_profile_has_one_lobe_per_tooth() -> None:
 
 
 def test_wheels_spread_symmetrically(rig) -> None:
+    three = [w.model_copy(update={"count": 3}) if w.role == "rear_idler" else w for w in rig.wheels]
+    rig = make_rig(wheels=three)  # a row of three idlers across the 0.38 m belt
     parts = geometry.wheel_parts(rig)
     assert len(parts) == sum(w.count for w in rig.wheels)
     idler = [p for p in parts if p.name.startswith("rear_idler/")]
     assert np.allclose(sorted(p.center[1] for p in idler), [-0.133, 0.0, 0.133])
-    assert all(np.isclose(p.center[0], 1.431) for p in idler)
+    x_idler = next(w.center[0] for w in rig.wheels if w.role == "rear_idler")
+    assert all(np.isclose(p.center[0], x_idler) for p in idler)
 
 
 def test_rail_path_runs_along_the_rail_with_an_upturned_front_tip(rig) -> None:
@@ -89,7 +92,9 @@ def test_rail_path_runs_along_the_rail_with_an_upturned_front_tip(rig) -> None:
     tip = path[0]
     assert tip[0] < rig.rail.front[0]  # the tip reaches forward ...
     assert tip[1] > rig.rail.front[1]  # ... and up
-    assert np.isclose(rig.rail.front[0] - tip[0], rig.rail.front_tip_radius_m, rtol=1e-6)
+    front, rear = np.asarray(rig.rail.front), np.asarray(rig.rail.rear)
+    along = (rear - front) / np.linalg.norm(rear - front)  # the rail slopes: the tip reaches forward along it
+    assert np.isclose(np.dot(front - tip, along), rig.rail.front_tip_radius_m, rtol=1e-6)
 
 
 def test_arm_links_mirror_left_points_and_convert_mm() -> None:
