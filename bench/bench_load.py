@@ -76,6 +76,17 @@ class Recorder:
         self.failures: dict[str, int] = defaultdict(int)  # errors by kind (timeouts, status codes)
         self.opened = time.monotonic()  # the round's start: reads are also kept by their time since it
         self.timed_reads: list[tuple[float, float]] = []  # (s since the round's start, latency s)
+        self.server_s: list[float] = []  # the app's own time of each read (its Server-Timing header), s
+
+
+def server_time_s(answer: httpx.Response) -> float | None:
+    """The app's time to the answer (``Server-Timing: app;dur=<ms>``, api/server_timing.py), or None (a
+    baseline without the header)."""
+    for part in answer.headers.get("server-timing", "").split(","):
+        name, _, duration = part.strip().partition(";dur=")
+        if name == "app" and duration:
+            return float(duration) / 1e3
+    return None
 
 
 async def browse(
@@ -87,6 +98,8 @@ async def browse(
             try:
                 answer = await client.get(path)
                 ok = answer.status_code == 200
+                if (server := server_time_s(answer)) is not None:
+                    rec.server_s.append(server)
                 if not ok:
                     rec.failures[f"{label}: {answer.status_code}"] += 1
             except httpx.HTTPError as exc:
@@ -266,6 +279,12 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples"
         )
         print(f"{name}: reads by time since the round's start (when the streams open): " + by_time(results[name]))
+        server = [v for rec, _ in results[name] for v in rec.server_s]
+        if server:  # the rest of a read's latency was spent outside the app: socket, event loop, client
+            print(
+                f"{name}: the app's own time of the reads (Server-Timing) p50 {percentile(server, 0.5):.1f} ms, "
+                f"p99 {percentile(server, 0.99):.1f} ms ({len(server)} reads)"
+            )
 
 
 def worker_tasks(team: Topology) -> list[int]:

@@ -29,6 +29,7 @@ from telasto.api.routers import (
 )
 from telasto.api.schemas_errors import AUTHENTICATED, COMMON
 from telasto.api.security import install_security
+from telasto.api.server_timing import install_server_timing
 from telasto.config import Settings, get_settings
 
 # Team mode: every API router needs a principal (401 without); health and the log-in do not; the pages
@@ -114,4 +115,5 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_error_answers(app, team_mode=settings.auth_required, login_routers=API_ROUTERS)
     install_security(app, settings)  # CSRF check, security headers, refused documents (api/security.py)
     install_database_outage_answers(app)  # 503 while the database is away, never a hang or a 500
+    install_server_timing(app)  # last added = outermost: the app's own time per answer (api/server_timing.py)
     return app
