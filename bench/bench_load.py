@@ -268,7 +268,10 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
     for name in names:
         samples = [s for _, samples in results[name] for s in samples]
         busy = statistics.mean(1.0 if s >= 2 else 0.0 for s in samples) if samples else 0.0
-        reads = [v for rec, _ in results[name] for r, vs in rec.latencies.items() if "sse" not in r for v in vs]
+        # the streams' labels start with "sse "; a substring test also dropped "api assemblies" and "api assembly"
+        reads = [
+            v for rec, _ in results[name] for r, vs in rec.latencies.items() if not r.startswith("sse ") for v in vs
+        ]
         failures: dict[str, int] = defaultdict(int)
         for rec, _ in results[name]:
             for kind, count in rec.failures.items():
