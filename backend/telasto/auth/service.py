@@ -9,6 +9,7 @@ from __future__ import annotations
 import re
 from dataclasses import dataclass
 from datetime import UTC, datetime
+from functools import cache
 
 from sqlalchemy import Connection, insert, select, text
 from sqlalchemy.exc import IntegrityError
@@ -178,9 +179,23 @@ def principal_of(session: Session, user: User, token_id: int | None = None, read
     )
 
 
+@cache
+def _dummy_hash() -> str:
+    """A hash of a random password, made once per process (scrypt's cost), for the log-ins that have none."""
+    return hash_password(new_token())
+
+
 def check_password(session: Session, name: str, password: str) -> User | None:
+    """The account named ``name`` if ``password`` is its password, else None.
+
+    An unknown account, or one without a password, costs the same scrypt as a known one (against a dummy
+    hash): otherwise the answer's time (``Server-Timing`` even says it) would tell which names exist."""
     user = session.scalar(select(User).where(User.name == name))
-    return user if user is not None and verify_password(password, user.password_hash) else None
+    stored = user.password_hash if user is not None else None
+    if not stored:
+        verify_password(password, _dummy_hash())
+        return None
+    return user if verify_password(password, stored) else None
 
 
 @dataclass(frozen=True)
