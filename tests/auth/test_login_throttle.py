@@ -80,6 +80,9 @@ def test_the_issue_attack_no_longer_works_and_does_not_lock_out_the_user(team: F
     assert login(team, HOME, RIGHT).status_code == 200  # the real user, elsewhere, logs in
 
 
+# The throttle's storage is checked on both databases by the other tests; the day's long loop (~250 scrypt
+# log-ins) runs on the team database only, to keep the suite short.
+@pytest.mark.parametrize("engine", [pytest.param("postgres", marks=pytest.mark.postgres)], indirect=True)
 def test_a_day_of_hammering_from_one_address_never_blocks_the_account(team: FastAPI, clock: Clock) -> None:
     """The attacker waits out every block and tries again (every counted failure there is) for 24 h: the
     account-wide key stays under its free failures, so the user logs in from home at every hour."""
