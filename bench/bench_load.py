@@ -77,6 +77,7 @@ class Recorder:
         self.opened = time.monotonic()  # the round's start: reads are also kept by their time since it
         self.timed_reads: list[tuple[float, float]] = []  # (s since the round's start, latency s)
         self.server_s: list[float] = []  # the app's own time of each read (its Server-Timing header), s
+        self.api_cpu_s = 0.0  # the API process's CPU time over the round (reads and streams), s
 
 
 def server_time_s(answer: httpx.Response) -> float | None:
@@ -189,6 +190,12 @@ def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0) -> str
     )
 
 
+def cpu_seconds(pid: int) -> float:
+    """User + system CPU time of a process so far (Linux ``/proc/<pid>/stat``), s."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
 def running_jobs(team: Topology) -> list[int]:
     answer = httpx.get(f"{team.base_url}/api/jobs", params={"state": "running"}, headers=team.headers, timeout=60)
     return [int(item["id"]) for item in answer.json()["items"]]
@@ -233,7 +240,10 @@ async def measured_round(
     samples: list[int] = []
     stop = asyncio.Event()
     sampler = asyncio.create_task(busy_sampler(team, samples, stop))
+    assert team.api is not None
+    cpu_before = cpu_seconds(team.api.pid)
     rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams)
+    rec.api_cpu_s = cpu_seconds(team.api.pid) - cpu_before
     stop.set()
     await sampler
     return rec, samples
@@ -282,6 +292,14 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples"
         )
         print(f"{name}: reads by time since the round's start (when the streams open): " + by_time(results[name]))
+        cpu_s = sum(rec.api_cpu_s for rec, _ in results[name])
+        events = sum(len(rec.latencies.get("sse events (count)", [])) for rec, _ in results[name])
+        # CPU per read hardly depends on how loaded the machine is (unlike the latencies): a before/after
+        # figure that holds on a busy machine too; the streams' CPU is in it (their events are counted)
+        print(
+            f"{name}: the API's CPU time {cpu_s:.1f} s over the rounds: {cpu_s / max(len(reads), 1) * 1e3:.2f} ms "
+            f"per read ({len(reads)} reads, {events} stream events)"
+        )
         server = [v for rec, _ in results[name] for v in rec.server_s]
         if server:  # the rest of a read's latency was spent outside the app: socket, event loop, client
             print(
@@ -319,7 +337,10 @@ async def run_rounds(team: Topology, codes: dict[str, Path], args: argparse.Name
     own_niceness = os.getpriority(os.PRIO_PROCESS, team.workers[0].pid)  # what this checkout's workers chose
     print(f"workers: nice {own_niceness} (current), {args.baseline_worker_nice} (baseline rounds)", flush=True)
     for round_index in range(args.rounds):
-        for name, root in codes.items():
+        # ABBA: the codes' order turns every round. Why: the runs' history grows while the bench runs, and a
+        # page opened later catches up on more events, so the code always measured second paid more
+        order = list(codes.items()) if round_index % 2 == 0 else list(reversed(codes.items()))
+        for name, root in order:
             set_worker_niceness(team, own_niceness if name == "current" else args.baseline_worker_nice)
             team.code_root = root
             team.start_api()

@@ -305,15 +305,21 @@ def _project_condition(session: Session) -> Any:
 
 
 def stream_batch(
-    session: Session, job_id: int, seq: int, limit: int = 500
-) -> tuple[str, int, int, list[tuple[int, str, str]]]:
-    """One SSE poll: the job's state, its last seq and project, and its events after ``seq`` as (seq, kind,
-    JSON text of the data). Two small queries: the job row (with its rig) is not loaded. 404 as ``get``."""
+    session: Session, job_id: int, seq: int, limit: int = 500, latest_poses: bool = False
+) -> tuple[str, int, int, int, list[tuple[int, str, str]]]:
+    """One SSE poll: the job's state, its last seq and project, how many events the batch after ``seq``
+    holds, and those events as (seq, kind, JSON text of the data); ``latest_poses``: only the batch's last
+    ``poses`` event of its kind (``repository.event_texts_latest_poses``). Two or three small queries: the
+    job row (with its rig) is not loaded. 404 as ``get``."""
     row = session.execute(select(Job.state, Job.event_seq, Job.project_id).where(Job.id == job_id)).first()
     if row is None or not scope_of(session).can(READ, row.project_id):
         raise JobNotFoundError(f"job {job_id} does not exist")
-    events = repository.event_texts_after(session, job_id, seq, limit)
-    return str(row.state), int(row.event_seq), int(row.project_id), events
+    if latest_poses:
+        size, events = repository.event_texts_latest_poses(session, job_id, seq, limit)
+    else:
+        events = repository.event_texts_after(session, job_id, seq, limit)
+        size = len(events)
+    return str(row.state), int(row.event_seq), int(row.project_id), size, events
 
 
 def events_after(session: Session, job_id: int, seq: int, limit: int = 500) -> list[JobEvent]:

@@ -65,6 +65,37 @@ def event_texts_after(session: Session, job_id: int, seq: int, limit: int = 500)
     return [(int(row[0]), str(row[1]), str(row[2])) for row in session.execute(query)]
 
 
+def event_texts_latest_poses(
+    session: Session, job_id: int, seq: int, limit: int = 500
+) -> tuple[int, list[tuple[int, str, str]]]:
+    """The same batch as ``event_texts_after`` (the ``limit`` events after ``seq``) without the data of its
+    ``poses`` events but the last one: (how many events the batch holds, the kept events in order). The
+    batch's last event is always kept, so a stream's seq still reaches the batch's end.
+
+    For streams that only show the newest pose (``?poses=latest``): a catch-up of a run's history is mostly
+    pose frames (thousands of floats an event), which the database would read and send for nothing. Two
+    queries: the batch's (seq, kind) only, then the kept events' data."""
+    batch = [
+        (int(row[0]), str(row[1]))
+        for row in session.execute(
+            select(JobEvent.seq, JobEvent.kind)
+            .where(JobEvent.job_id == job_id, JobEvent.seq > seq)
+            .order_by(JobEvent.seq)
+            .limit(limit)
+        )
+    ]
+    if not batch:
+        return 0, []
+    last_pose = max((s for s, kind in batch if kind == "poses"), default=None)
+    kept = [s for s, kind in batch if kind != "poses" or s == last_pose or s == batch[-1][0]]
+    query = (
+        select(JobEvent.seq, JobEvent.kind, cast(JobEvent.data, Text))
+        .where(JobEvent.job_id == job_id, JobEvent.seq.in_(kept))
+        .order_by(JobEvent.seq)
+    )
+    return len(batch), [(int(row[0]), str(row[1]), str(row[2])) for row in session.execute(query)]
+
+
 def claim(session: Session, job_id: int, owner: str, lease_s: float) -> Job | None:
     """Take a queued job for ``owner``: the one atomic step that decides who runs it. Commits."""
     now = utcnow()

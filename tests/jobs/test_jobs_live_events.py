@@ -136,3 +136,45 @@ def test_a_stored_text_with_a_line_break_is_encoded_again() -> None:
     frame = sse_frame_from_text(7, "progress", '{\n  "progress": 0.5\n}')
     line = '{"seq": 7, "kind": "progress", "data": {"progress": 0.5}}'
     assert frame["text"] == f"id: 7\nevent: progress\ndata: {line}\n\n"
+
+
+@pytest.mark.parametrize("limit", [1, 2, 3, 5, 500])
+def test_a_thinned_batch_is_the_full_batch_without_its_older_poses(
+    sessions: sessionmaker[Session], queue: JobQueue, limit: int
+) -> None:
+    """``poses=latest`` reads (seq, kind) first and the data of the kept events only: the same events as
+    thinning the full batch (every event but the poses, of which the last; the batch's last event always), and
+    the same batch size, for every cut of the history."""
+    from telasto.api.routers.jobs import latest_poses_only
+    from telasto_jobs import repository
+
+    job_id = finished_job(sessions, queue)
+    with sessions() as session:
+        last = interface.stream_batch(session, job_id, 0)[1]
+        for seq in range(last):
+            full = repository.event_texts_after(session, job_id, seq, limit)
+            size, thin = repository.event_texts_latest_poses(session, job_id, seq, limit)
+            as_events = [{"seq": s, "kind": k, "text": t} for s, k, t in full]
+            expected = [(e["seq"], e["kind"], e["text"]) for e in latest_poses_only(as_events)]
+            assert not full or expected[-1] == full[-1]  # the batch's end, whatever its kind: the stream's seq
+            assert (size, thin) == (len(full), expected)
+        assert sum(kind == "poses" for _, kind, _ in repository.event_texts_after(session, job_id, 0)) > 1
+
+
+def test_a_thinned_read_answers_only_streams_that_want_the_latest_poses(
+    sessions: sessionmaker[Session], queue: JobQueue
+) -> None:
+    job_id = finished_job(sessions, queue)
+    live = LiveEvents(max_age_s=60.0, clock=Clock())
+    with sessions() as session:
+        all_kinds = [f["kind"] for f in live.batch(session, job_id, 0)[2]]
+        thin = live.batch(session, job_id, 0, latest_poses=True)[2]  # answered from the full window
+        assert live.reads == 1 and [f["kind"] for f in thin] == all_kinds
+    live = LiveEvents(max_age_s=60.0, clock=Clock())
+    with sessions() as session:
+        thin = live.batch(session, job_id, 0, latest_poses=True)[2]
+        assert [f["kind"] for f in thin].count("poses") == 1 < all_kinds.count("poses")
+        live.batch(session, job_id, 0, latest_poses=True)  # another page of the run: shared
+        assert live.reads == 1
+        assert [f["kind"] for f in live.batch(session, job_id, 0)[2]] == all_kinds  # a full stream reads again
+        assert live.reads == 2

@@ -20,7 +20,9 @@ FRAME_CHARS = 100_000  # a pose event of a few hundred frames
 class CatchUpBatch:
     """Stands in for ``LiveEvents``: ten large events, then the final state."""
 
-    def batch(self, session: Session, job_id: int, seq: int) -> tuple[str, int, list[dict[str, Any]]]:
+    def batch(
+        self, session: Session, job_id: int, seq: int, latest_poses: bool = False
+    ) -> tuple[str, int, list[dict[str, Any]]]:
         frames = [
             {"seq": i, "kind": "poses", "data": None, "text": f"id: {i}\nevent: poses\ndata: {'0' * FRAME_CHARS}\n\n"}
             for i in range(1, 11)
@@ -68,3 +70,22 @@ def test_a_catch_up_batch_lets_other_requests_run_between_its_large_events() -> 
 def test_a_stream_asking_for_the_latest_poses_skips_the_older_ones_of_a_batch() -> None:
     assert asyncio.run(sent_kinds(latest_poses=False)) == [(i, "poses") for i in range(1, 11)] + [(11, "state")]
     assert asyncio.run(sent_kinds(latest_poses=True)) == [(10, "poses"), (11, "state")]
+
+
+def test_small_events_go_out_joined_in_one_send_and_nothing_after_the_final_state() -> None:
+    """A catch-up of hundreds of small events (progress, samples) is a few sends, not one per event; the
+    texts arrive whole and in order, and a final state ends the stream even mid-batch."""
+    small = [sse_frame(i, "progress", {"progress": i / 1000}) for i in range(1, 301)]
+    final = sse_frame(301, "state", {"state": "succeeded"})
+    after = sse_frame(302, "progress", {"progress": 1.0})
+    slices = list(jobs_router.sse_slices([*small, final, after]))
+    assert "".join(text for text, _, _ in slices) == "".join(e["text"] for e in [*small, final])
+    assert len(slices) == 1 and slices[0][1:] == (301, True)
+    big = [sse_frame(i, "poses", {"frames": "0" * FRAME_CHARS}) for i in range(1, 4)]
+    tail = [sse_frame(i, "progress", {"progress": 0.5}) for i in (4, 5)]
+    assert [(seq, final) for _, seq, final in jobs_router.sse_slices(big + tail)] == [
+        (1, False),
+        (2, False),
+        (3, False),
+        (5, False),  # the small tail in one send, the stream's seq at its end
+    ]

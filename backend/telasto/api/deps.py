@@ -19,17 +19,18 @@ import math
 import threading
 import time
 from collections import deque
-from collections.abc import Iterator
+from collections.abc import AsyncIterator
 from typing import Annotated, Any
 
+import anyio
 from fastapi import Depends, Header, HTTPException, Query, Request
 from sqlalchemy import Engine
 from sqlalchemy.orm import Session
 from starlette.requests import HTTPConnection
 
 from telasto.auth import service as auth_service
-from telasto.auth.access import LOCAL_USER, Principal, bind_scope, local_principal
-from telasto.auth.constants import BEARER, SESSION_COOKIE, USER_HEADER
+from telasto.auth.access import LOCAL_USER, Principal, Scope, bind_scope, local_principal
+from telasto.auth.constants import BEARER, DEFAULT_PROJECT, SESSION_COOKIE, USER_HEADER
 from telasto.config import Settings, get_settings
 from telasto.db.session import make_engine, session_factory
 
@@ -100,31 +101,55 @@ def request_token(request: HTTPConnection) -> str | None:
     return request.cookies.get(SESSION_COOKIE) or None
 
 
+def labelled_local_principal(user_label: str | None) -> Principal:
+    """Embedded mode's principal, named by the ``X-Telasto-User`` label (default ``local``)."""
+    return local_principal((user_label or "").strip()[:200] or LOCAL_USER)
+
+
 def resolve_principal(
-    connection: HTTPConnection,
-    settings: Settings,
-    engine: Engine,
-    user_label: str | None = None,
-    session: Session | None = None,
+    connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
 ) -> Principal | None:
-    """The principal of an HTTP request or websocket, or None (team mode without a live token); looked up in
-    ``session`` when given (the request's own), else in a short session of its own."""
+    """The principal of a page request or websocket, or None (team mode without a live token); a token is
+    looked up in a short session of its own."""
     if not auth_required(connection, settings):
-        return local_principal((user_label or "").strip()[:200] or LOCAL_USER)
+        return labelled_local_principal(user_label)
     token = request_token(connection)
     if not token:
         return None
-    if session is not None:
-        return auth_service.principal_for_token(session, token)
     with session_factory(engine)() as own:
         return auth_service.principal_for_token(own, token)
 
 
-def get_request_session(engine: EngineDep) -> Iterator[Session]:
+def principal_and_scope(
+    request: Request, settings: Settings, session: Session, user_label: str | None
+) -> tuple[Principal, Scope] | None:
+    """The principal of an API request and the scope of the project it names (``?project=``), or None (team
+    mode without a live token): in team mode one query for both."""
+    project = request.query_params.get("project")
+    if not auth_required(request, settings):
+        principal = labelled_local_principal(user_label)
+        return principal, auth_service.scope_for(session, principal, project)
+    token = request_token(request)
+    return auth_service.principal_and_scope(session, token, project) if token else None
+
+
+async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
     """The request's one database session: the principal's look-up, the scope's and the handler's work share
-    it (one pooled connection, one pre-ping), instead of a session each."""
-    with session_factory(engine)() as session:
+    it (one pooled connection), instead of a session each.
+
+    ``async``: a session opens no connection until its first query, so it is made on the event loop; only its
+    close, which hands the connection back with a ROLLBACK (a round trip), goes to a worker thread. Why: a sync
+    generator dependency costs two thread-pool hops (enter and exit), and under load each hop waits for a
+    thread and then for the GIL, milliseconds per request."""
+    session = session_factory(engine)()
+    try:
         yield session
+    finally:
+        if session.in_transaction():
+            with anyio.CancelScope(shield=True):  # a client gone mid-request still gets its connection back
+                await anyio.to_thread.run_sync(session.close)
+        else:
+            session.close()
 
 
 RequestSession = Annotated[Session, Depends(get_request_session)]
@@ -137,15 +162,23 @@ def get_principal(
     session: RequestSession,
     x_telasto_user: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
 ) -> Principal:
-    """Who is asking; 401 in team mode without a live token."""
-    principal = resolve_principal(request, settings, engine, x_telasto_user, session=session)
-    if principal is None:
+    """Who is asking; 401 in team mode without a live token. Also looks up the scope of the project the
+    request names (``?project=``, see ``get_session``) in the same query, kept on ``request.state``."""
+    found = principal_and_scope(request, settings, session, x_telasto_user)
+    if found is None:
         detail = "authentication: a valid API token is required (Authorization: Bearer <token>, or log in)"
         raise HTTPException(401, detail=detail, headers={"WWW-Authenticate": "Bearer"})
+    principal, scope = found
     if principal.read_only and not is_read(request):
         detail = "token: this token has scope 'read' (read-only); writing needs a token of scope 'full'"
         raise HTTPException(403, detail=detail)
+    if session.get_bind().dialect.name != "postgresql":
+        # SQLite: a read transaction held into the handler's first write cannot wait for the lock (the upgrade
+        # fails at once with "database is locked"). PostgreSQL (read committed) has no such upgrade, and
+        # keeping the connection saves a ROLLBACK, a pool checkout and a BEGIN per request.
+        session.rollback()
     request.state.principal = principal
+    request.state.scope = scope
     return principal
 
 
@@ -161,15 +194,16 @@ ProjectQuery = Annotated[
 ]
 
 
-def get_session(session: RequestSession, principal: PrincipalDep, project: ProjectQuery = None) -> Session:
-    """The request's session, bound to its scope (principal + project); services commit and filter by that
-    scope, anything left open is rolled back when the request's session closes."""
-    bind_scope(session, auth_service.scope_for(session, principal, project))
-    if session.get_bind().dialect.name != "postgresql":
-        # SQLite: a read transaction held into the handler's first write cannot wait for the lock (the upgrade
-        # fails at once with "database is locked"). PostgreSQL (read committed) has no such upgrade, and
-        # keeping the connection saves a ROLLBACK, a pool checkout with its pre-ping and a BEGIN per request.
-        session.rollback()
+async def get_session(
+    request: Request, session: RequestSession, principal: PrincipalDep, project: ProjectQuery = None
+) -> Session:
+    """The request's session, bound to its scope (principal + project, looked up by ``get_principal``);
+    services commit and filter by that scope, anything left open is rolled back when the session closes.
+    ``async``: no I/O left here, so no thread-pool hop."""
+    scope = request.state.scope
+    if scope.principal is not principal or scope.project_name != (project or DEFAULT_PROJECT)[:120]:
+        raise RuntimeError("get_session: the scope was looked up for another principal or project")
+    bind_scope(session, scope)
     return session
 
 

@@ -6,7 +6,8 @@ job's state, its last seq, its project and the events after the seq that poll st
 Only a read that reached the newest event is kept as the job's window. A stream asking for events after a seq
 inside that window, less than ``max_age_s`` after it was read, is answered from it. A full catch-up batch (a
 late client reading the history) is kept ``CATCH_UP_AGE_S`` for streams asking after the same seq; any other
-read goes to the database.
+read goes to the database. A stream that shows only the newest pose (``?poses=latest``, the run page) reads
+a catch-up without the data of the pose events it would drop; such a thinned read answers only such streams.
 Access stays per stream: the caller's session scope must be able to read the job's project.
 """
 
@@ -57,6 +58,7 @@ class Window:
     last_seq: int
     project_id: int
     frames: tuple[dict[str, Any], ...]
+    all_poses: bool = True  # False: read for ``latest_poses`` streams (only the last pose event kept)
 
 
 class LiveEvents:
@@ -67,33 +69,42 @@ class LiveEvents:
         self.clock = clock
         self.reads = 0  # database reads made (the benchmark and the tests look at it)
         self._windows: dict[int, Window] = {}
-        self._catch_up: dict[tuple[int, int], Window] = {}  # full batches by (job, after): immutable events
+        self._catch_up: dict[tuple[int, int, bool], Window] = {}  # full batches by (job, after, latest poses)
         self._lock = threading.Lock()
 
-    def batch(self, session: Session, job_id: int, seq: int) -> tuple[str, int, list[dict[str, Any]]]:
-        """(state, last seq, frames after ``seq``) for a session whose scope may read the job (404 else)."""
+    def batch(
+        self, session: Session, job_id: int, seq: int, latest_poses: bool = False
+    ) -> tuple[str, int, list[dict[str, Any]]]:
+        """(state, last seq, frames after ``seq``) for a session whose scope may read the job (404 else).
+
+        ``latest_poses``: the stream shows only the newest pose (``?poses=latest``); a catch-up read then
+        skips the data of the batch's other pose events (the newest events' window is shared as it is)."""
         now = self.clock()
         with self._lock:
             window = self._windows.get(job_id)
+            if window is not None and not (window.all_poses or latest_poses):
+                window = None  # a stream that shows every pose cannot be answered from a thinned read
             if window is None or now - window.read_at >= self.max_age_s or seq < window.after:
-                window = self._catch_up.get((job_id, seq))
+                window = self._catch_up.get((job_id, seq, latest_poses))
                 window = window if window is not None and now - window.read_at < CATCH_UP_AGE_S else None
         if window is None:
-            window = self._read(session, job_id, seq, now)
+            window = self._read(session, job_id, seq, now, latest_poses)
         elif not scope_of(session).can(READ, window.project_id):
             raise JobNotFoundError(f"job {job_id} does not exist")
         return window.state, window.last_seq, [frame for frame in window.frames if frame["seq"] > seq]
 
-    def _read(self, session: Session, job_id: int, seq: int, now: float) -> Window:
-        state, last_seq, project_id, rows = interface.stream_batch(session, job_id, seq, BATCH_EVENTS)
+    def _read(self, session: Session, job_id: int, seq: int, now: float, latest_poses: bool) -> Window:
+        state, last_seq, project_id, size, rows = interface.stream_batch(
+            session, job_id, seq, BATCH_EVENTS, latest_poses=latest_poses
+        )
         frames = tuple(sse_frame_from_text(event_seq, kind, text) for event_seq, kind, text in rows)
-        window = Window(now, seq, state, last_seq, project_id, frames)
+        window = Window(now, seq, state, last_seq, project_id, frames, all_poses=not latest_poses)
         with self._lock:
             self.reads += 1
-            if len(rows) < BATCH_EVENTS:  # a catch-up read (more to come) is not the newest events: not kept
+            if size < BATCH_EVENTS:  # the tip: the newest events (a catch-up read, more to come, is not)
                 self._windows[job_id] = window
             elif len(self._catch_up) < CATCH_UP_BATCHES:  # but it is the same for every stream asking after seq
-                self._catch_up[(job_id, seq)] = window
+                self._catch_up[(job_id, seq, latest_poses)] = window
             for old in [key for key, item in self._windows.items() if now - item.read_at > EVICT_AFTER_S]:
                 del self._windows[old]
             for stale in [key for key, item in self._catch_up.items() if now - item.read_at >= CATCH_UP_AGE_S]:

@@ -151,10 +151,27 @@ def principal_for_token(session: Session, secret: str) -> Principal | None:
 
     One query (token, user and every membership, outer-joined): it runs on every request and every second
     of every open event stream, and each round trip to a busy database is what the request waits for."""
+    found = principal_and_scope(session, secret, None)
+    return found[0] if found is not None else None
+
+
+def principal_and_scope(session: Session, secret: str, project: str | None) -> tuple[Principal, Scope] | None:
+    """The principal of a live token and the scope of a request naming ``project`` (as ``scope_for``), or None
+    (unknown or revoked token). One query: the project's id comes with the token's rows as a subquery, so
+    that a request's identity and scope cost one round trip, not two."""
     if not secret or len(secret) > 200:
         return None
+    project_id = select(Project.id).where(Project.name == (project or DEFAULT_PROJECT)).scalar_subquery()
     rows = session.execute(
-        select(ApiToken.id, ApiToken.scope, User.id, User.name, ProjectMember.project_id, ProjectMember.role)
+        select(
+            ApiToken.id,
+            ApiToken.scope,
+            User.id,
+            User.name,
+            ProjectMember.project_id,
+            ProjectMember.role,
+            project_id.label("named_project_id"),
+        )
         .join(User, User.id == ApiToken.user_id)
         .outerjoin(ProjectMember, ProjectMember.user_id == User.id)
         .where(ApiToken.token_hash == token_hash(secret), ApiToken.revoked_at.is_(None))
@@ -163,7 +180,8 @@ def principal_for_token(session: Session, secret: str) -> Principal | None:
         return None
     token_id, scope, user_id, name = rows[0][:4]
     roles = {row[4]: row[5] for row in rows if row[4] is not None}
-    return Principal(name=name, user_id=user_id, roles=roles, token_id=token_id, read_only=scope == "read")
+    principal = Principal(name=name, user_id=user_id, roles=roles, token_id=token_id, read_only=scope == "read")
+    return principal, _scope(principal, rows[0][6], project)
 
 
 def principal_of(session: Session, user: User, token_id: int | None = None, read_only: bool = False) -> Principal:
@@ -208,10 +226,16 @@ def scope_for(session: Session, principal: Principal, name: str | None) -> Scope
     """The scope of a request naming project ``name`` (the default project when None)."""
     if name is None and principal.everywhere:  # embedded mode: no look-up (the queue's tables may stand alone)
         return Scope(principal, DEFAULT_PROJECT_ID, DEFAULT_PROJECT, False)
+    project_id = session.scalar(select(Project.id).where(Project.name == (name or DEFAULT_PROJECT)))
+    return _scope(principal, project_id, name)
+
+
+def _scope(principal: Principal, project_id: int | None, name: str | None) -> Scope:
+    """The scope naming project ``name`` (None: the default project) whose id is ``project_id`` (None: none of
+    that name): a project the principal may not read is named but not opened (its name does not leak)."""
     wanted = name or DEFAULT_PROJECT
-    project = session.scalar(select(Project).where(Project.name == wanted))
-    readable = project is not None and READ in allowed(principal, project.id)
-    return Scope(principal, project.id if readable and project else None, wanted[:120], name is not None)
+    readable = project_id is not None and READ in allowed(principal, project_id)
+    return Scope(principal, project_id if readable else None, wanted[:120], name is not None)
 
 
 def readable_project(session: Session, principal: Principal, name: str) -> Project:

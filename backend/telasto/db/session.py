@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import time
 from pathlib import Path
 from typing import Any
 
@@ -18,6 +19,13 @@ CONNECT_TIMEOUT_S = 5
 # value too large, out of memory; PostgreSQL's classes 22 (data) and 23 (integrity) too.
 REFUSED_WRITE_SQLSTATES = ("53100", "53200", "54000")
 REFUSED_WRITE_SQLITE = ("SQLITE_FULL", "SQLITE_TOOBIG", "SQLITE_NOMEM")
+# A pooled PostgreSQL connection back in the pool for less than this is handed out without a ping. Why: the
+# ping is a round trip per checkout, and under load (twenty pages, two simulating workers on two cores) each
+# round trip is also a wait for the GIL on return; connections in use are back within milliseconds. A
+# restart of the server takes longer than this, so a connection it dropped has always been idle longer and is
+# pinged (and replaced) before a request gets it.
+FRESH_CONNECTION_S = 0.25
+_RETURNED_AT = "telasto_returned_at"
 
 
 def make_engine(url: str, **kwargs: Any) -> Engine:
@@ -30,10 +38,32 @@ def make_engine(url: str, **kwargs: Any) -> Engine:
         engine = create_engine(url, connect_args={"check_same_thread": False, "timeout": 30.0}, **kwargs)
         event.listen(engine, "connect", _sqlite_pragmas)
         return engine
-    if url.startswith("postgresql"):
-        # pre-ping: a connection the server dropped (a restart) is replaced at checkout, not handed to a request
-        kwargs["connect_args"] = {"connect_timeout": CONNECT_TIMEOUT_S, **kwargs.get("connect_args", {})}
-    return create_engine(url, pool_pre_ping=True, **kwargs)
+    if not url.startswith("postgresql"):
+        return create_engine(url, pool_pre_ping=True, **kwargs)
+    kwargs["connect_args"] = {"connect_timeout": CONNECT_TIMEOUT_S, **kwargs.get("connect_args", {})}
+    engine = create_engine(url, **kwargs)
+    ping_idle_connections(engine)
+    return engine
+
+
+def ping_idle_connections(engine: Engine, fresh_s: float = FRESH_CONNECTION_S) -> None:
+    """Pre-ping at checkout, but only a connection that sat in the pool ``fresh_s`` or longer: one the server
+    dropped (a restart) is replaced at checkout, not handed to a request (``DisconnectionError`` from a
+    checkout makes the pool retry with a new connection, SQLAlchemy's documented pessimistic recipe)."""
+
+    def returned(_dbapi_connection: Any, record: Any) -> None:
+        record.info[_RETURNED_AT] = time.monotonic()
+
+    def checkout(dbapi_connection: Any, record: Any, _proxy: Any) -> None:
+        if time.monotonic() - record.info.get(_RETURNED_AT, -float("inf")) < fresh_s:
+            return
+        try:
+            engine.dialect.do_ping(dbapi_connection)
+        except engine.dialect.loaded_dbapi.Error as exc:
+            raise DisconnectionError(f"ping failed: {type(exc).__name__}") from exc
+
+    event.listen(engine, "checkin", returned)
+    event.listen(engine, "checkout", checkout)
 
 
 def _sqlstate(exc: DBAPIError) -> str:

@@ -17,7 +17,8 @@ from typing import Any, Literal, cast, overload
 from pydantic import ValidationError
 from sqlalchemy import func, select
 from sqlalchemy.exc import IntegrityError
-from sqlalchemy.orm import Session
+from sqlalchemy.orm import Session, contains_eager
+from sqlalchemy.orm.attributes import set_committed_value
 
 from telasto.auth.access import READ, SYSTEM_SCOPE, WRITE, scope_of
 from telasto.auth.constants import BUILTIN_PROJECT_ID
@@ -306,7 +307,15 @@ def get_revision(session: Session, kind: str, name: str, revision: int | None = 
     )
     if row is None:
         raise NotFoundError(f"'{name}' has no revision {number} (latest {item.latest_revision})", "revision")
-    return row
+    return _with_item([row], item)[0]
+
+
+def _with_item(rows: list[DesignRevision], item: DesignItem) -> list[DesignRevision]:
+    """The revisions with their item attached. Why: the session's identity map holds objects weakly, so once
+    the caller has only the revisions, ``row.item`` was loaded again by its key (one more query per request)."""
+    for row in rows:
+        set_committed_value(row, "item", item)
+    return rows
 
 
 def list_latest(
@@ -329,6 +338,7 @@ def list_latest(
         select(DesignRevision)
         .join(DesignItem, DesignRevision.item_id == DesignItem.id)
         .where(*where, DesignRevision.revision == DesignItem.latest_revision)
+        .options(contains_eager(DesignRevision.item))  # the joined item rows: no query per listed revision
         .order_by(DesignItem.name)
         .limit(limit)
         .offset(offset)
@@ -337,7 +347,8 @@ def list_latest(
 
 
 def list_revisions(session: Session, kind: str, name: str) -> list[DesignRevision]:
-    return list(_item(session, kind, name).revisions)
+    item = _item(session, kind, name)
+    return _with_item(list(item.revisions), item)
 
 
 def diff(session: Session, kind: str, name: str, from_revision: int, to_revision: int) -> list[dict[str, Any]]:

@@ -9,7 +9,7 @@ import asyncio
 import math
 import time
 import weakref
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Iterator
 from dataclasses import dataclass, replace
 from typing import Annotated, Any, Literal
 
@@ -216,12 +216,17 @@ def _stream_limiter() -> anyio.CapacityLimiter:
 
 
 def _fetch_events(
-    live: LiveEvents, sessions: sessionmaker[Session], access: StreamAccess, job_id: int, seq: int
+    live: LiveEvents,
+    sessions: sessionmaker[Session],
+    access: StreamAccess,
+    job_id: int,
+    seq: int,
+    latest_poses: bool = False,
 ) -> tuple[list[dict[str, Any]], bool]:
     """Events after ``seq`` and whether the stream is exhausted (job finished, nothing left to send)."""
     with sessions() as session:
         access.bind(session)
-        state, last_seq, events = live.batch(session, job_id, seq)
+        state, last_seq, events = live.batch(session, job_id, seq, latest_poses)
         exhausted = not events and state in FINAL_STATES and seq >= last_seq
     return events, exhausted
 
@@ -238,6 +243,28 @@ def _is_final(event: dict[str, Any]) -> bool:
     return event["kind"] == "state" and event["data"].get("state") in FINAL_STATES
 
 
+def sse_slices(events: list[dict[str, Any]]) -> Iterator[tuple[str, int, bool]]:
+    """The events' SSE texts joined into slices of about ``SEND_SLICE_CHARS``, one send each: (text, the
+    slice's last seq, whether it ends with a final state, after which nothing follows).
+
+    Why joined: every send passes through each middleware's ``send`` and uvicorn's, and a catch-up of a run's
+    history is hundreds of small events (progress, samples) per page; twenty pages opening at once made
+    thousands of sends in a burst where a few dozen do."""
+    parts: list[str] = []
+    size = 0
+    for event in events:
+        parts.append(event["text"])
+        size += len(event["text"])
+        final = _is_final(event)
+        if final or size >= SEND_SLICE_CHARS:
+            yield "".join(parts), event["seq"], final
+            if final:
+                return
+            parts, size = [], 0
+    if parts:
+        yield "".join(parts), events[-1]["seq"], False
+
+
 async def _event_stream(
     live: LiveEvents,
     sessions: sessionmaker[Session],
@@ -250,7 +277,7 @@ async def _event_stream(
     while True:
         try:
             events, exhausted = await anyio.to_thread.run_sync(
-                _fetch_events, live, sessions, access, job_id, seq, limiter=_stream_limiter()
+                _fetch_events, live, sessions, access, job_id, seq, latest_poses, limiter=_stream_limiter()
             )
         except JobError:  # the job is gone or no longer readable
             return
@@ -265,16 +292,12 @@ async def _event_stream(
         outage_s = 0.0
         if exhausted:
             return
-        unpaused = 0
-        for event in latest_poses_only(events) if latest_poses else events:
-            seq = event["seq"]
-            yield event["text"]
-            if _is_final(event):
+        for text, last_seq, final in sse_slices(latest_poses_only(events) if latest_poses else events):
+            seq = last_seq
+            yield text
+            if final:
                 return
-            unpaused += len(event["text"])
-            if unpaused >= SEND_SLICE_CHARS:  # a catch-up batch: let the other requests in between
-                unpaused = 0
-                await asyncio.sleep(0)
+            await asyncio.sleep(0)  # a catch-up batch: let the other requests in between its slices
         if events:
             idle_s = 0.0
             continue

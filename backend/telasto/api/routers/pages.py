@@ -15,6 +15,7 @@ import asyncio
 import contextlib
 import html
 import re
+from functools import cache
 from pathlib import Path
 from string import Template
 from typing import Any
@@ -63,14 +64,22 @@ NAV = (
 )
 
 
+@cache
+def template(name: str) -> Template:
+    """``templates/<name>.html``, read once per process (package files: they change with a new install)."""
+    return Template((TEMPLATE_DIR / f"{name}.html").read_text(encoding="utf-8"))
+
+
 def render_page(page: str, **values: str) -> str:
-    """The page body ``templates/<page>.html`` inside ``templates/layout.html``; values are plain text."""
+    """The page body ``templates/<page>.html`` inside ``templates/layout.html``; values are plain text.
+
+    No I/O (the templates are read once), so the pages without a database check are ``async``: a sync
+    route is a thread-pool hop, a wait for a thread and the GIL under load."""
     title = PAGES[page][0]
     current = PARENT.get(page, page)
     nav = "".join(f'<a href="{href}"{CURRENT if key == current else ""}>{PAGES[key][1]}</a>' for key, href in NAV)
-    body = Template((TEMPLATE_DIR / f"{page}.html").read_text(encoding="utf-8")).safe_substitute(values)
-    layout = Template((TEMPLATE_DIR / "layout.html").read_text(encoding="utf-8"))
-    return layout.safe_substitute(title=title, nav=nav, content=body, page=page, version=__version__)
+    body = template(page).safe_substitute(values)
+    return template("layout").safe_substitute(title=title, nav=nav, content=body, page=page, version=__version__)
 
 
 # Pages need a log-in in team mode (a redirect to /login); the static assets do not (the log-in page uses them).
@@ -78,12 +87,12 @@ pages = APIRouter(dependencies=[PageLogin])
 
 
 @pages.get("/", response_class=HTMLResponse)
-def library_page() -> str:
+async def library_page() -> str:
     return render_page("library")
 
 
 @pages.get("/runs", response_class=HTMLResponse)
-def runs_page() -> str:
+async def runs_page() -> str:
     return render_page("runs")
 
 
@@ -96,12 +105,12 @@ def run_page(job_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLRe
 
 
 @pages.get("/compare", response_class=HTMLResponse)
-def compare_page() -> str:
+async def compare_page() -> str:
     return render_page("compare")
 
 
 @pages.get("/studies", response_class=HTMLResponse)
-def studies_page() -> str:
+async def studies_page() -> str:
     return render_page("studies")
 
 
@@ -131,12 +140,12 @@ def not_found_page(message: str, back_href: str, back_label: str) -> HTMLRespons
 
 
 @pages.get("/validation", response_class=HTMLResponse)
-def validation_page() -> str:
+async def validation_page() -> str:
     return render_page("validation")
 
 
 @pages.get("/terra", response_class=HTMLResponse)
-def terra_page() -> str:
+async def terra_page() -> str:
     return render_page("terra")
 
 
