@@ -19,8 +19,9 @@ import json
 from urllib.parse import urlsplit
 
 from fastapi import FastAPI
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import ASGIApp, Receive, Scope, Send
 
+from telasto.api.asgi_headers import Headers, adding_headers
 from telasto.api.documents import install_document_refusals
 from telasto.auth.constants import BEARER, SESSION_COOKIE
 from telasto.config import Settings
@@ -102,11 +103,10 @@ class SecurityHeaders:
         policy = VIEWER_POLICY if viewer else PAGE_POLICY
         frame = b"SAMEORIGIN" if viewer else b"DENY"
 
-        async def with_headers(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                present = {key.lower() for key, _ in message.get("headers", ())}
-                extra = [(b"content-security-policy", policy.encode()), (b"x-frame-options", frame), *COMMON_HEADERS]
-                message["headers"] = [*message.get("headers", ()), *(h for h in extra if h[0] not in present)]
-            await send(message)
+        extra = [(b"content-security-policy", policy.encode()), (b"x-frame-options", frame), *COMMON_HEADERS]
 
-        await self.app(scope, receive, with_headers)
+        def with_security(headers: Headers) -> Headers:
+            present = {key.lower() for key, _ in headers}
+            return [*headers, *(h for h in extra if h[0] not in present)]
+
+        await self.app(scope, receive, adding_headers(send, with_security))

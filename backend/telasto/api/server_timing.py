@@ -12,7 +12,9 @@ from __future__ import annotations
 import time
 
 from fastapi import FastAPI
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import ASGIApp, Receive, Scope, Send
+
+from telasto.api.asgi_headers import Headers, adding_headers
 
 HEADER = b"server-timing"
 
@@ -34,10 +36,8 @@ class ServerTiming:
             return
         started = time.perf_counter()
 
-        async def with_timing(message: Message) -> None:
-            if message["type"] == "http.response.start":
-                ms = (time.perf_counter() - started) * 1e3
-                message["headers"] = [*message.get("headers", ()), (HEADER, f"app;dur={ms:.1f}".encode())]
-            await send(message)
+        def with_timing(headers: Headers) -> Headers:
+            ms = (time.perf_counter() - started) * 1e3
+            return [*headers, (HEADER, f"app;dur={ms:.1f}".encode())]
 
-        await self.app(scope, receive, with_timing)
+        await self.app(scope, receive, adding_headers(send, with_timing))
