@@ -13,7 +13,7 @@ import pytest
 from fastapi import FastAPI
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
-from telasto.auth import service, throttle
+from telasto.auth import credentials, service, throttle
 from telasto.db.models_security import AuthEvent
 from telasto.db.session import session_factory
 
@@ -39,7 +39,17 @@ def clock(monkeypatch: pytest.MonkeyPatch) -> Clock:
 
 
 @pytest.fixture
-def team(engine: Engine, tmp_path: Path) -> Iterator[FastAPI]:
+def cheap_scrypt(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The throttle is tested here, not scrypt's cost: the accounts' passwords are hashed at a small cost (the
+    check reads the cost from the stored hash), so the hundreds of log-ins below are not hundreds of 16 MiB
+    scrypts. The unknown accounts' dummy hash keeps the production cost (made before the cost is lowered);
+    test_login_timing pins the production cost that every real hash and the dummy one use."""
+    service._dummy_hash()
+    monkeypatch.setattr(credentials, "SCRYPT_N", 2**8)
+
+
+@pytest.fixture
+def team(engine: Engine, tmp_path: Path, cheap_scrypt: None) -> Iterator[FastAPI]:
     app = team_app(engine, tmp_path)
     with session_factory(engine)() as session:
         for name in ("mia", "ann"):

@@ -35,3 +35,14 @@ def test_known_unknown_and_passwordless_accounts_cost_one_scrypt_each(
             assert service.check_password(session, name, "wrong password") is None
     assert len(calls) == 4, "one scrypt per log-in, whoever it names"
     assert all(call == calls[0] for call in calls), "of the same cost"
+
+
+def test_passwords_and_the_dummy_hash_use_the_production_scrypt_cost(sqlite_engine: Engine) -> None:
+    """The cost every stored password gets by default (other tests may lower it for speed, never this one):
+    n = 2**14, r = 8, p = 1, as the stored record says and as the check then runs it."""
+    production = ["scrypt", str(2**14), "8", "1"]
+    assert (credentials.SCRYPT_N, credentials.SCRYPT_R, credentials.SCRYPT_P) == (2**14, 8, 1)
+    with Session(sqlite_engine) as session:
+        user = service.add_user(session, "ada", "correct horse battery")
+        assert user.password_hash is not None and user.password_hash.split("$")[:4] == production
+    assert service._dummy_hash().split("$")[:4] == production

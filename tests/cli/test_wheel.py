@@ -35,24 +35,13 @@ def _run(command: list[str], cwd: Path, timeout_s: float, env: dict[str, str] | 
 
 
 def _fill_wheelhouse(wheel: Path, root: Path) -> None:
-    """Wheels of every dependency in WHEELHOUSE (kept between runs; the first fills it from the index)."""
+    """Wheels of every dependency in WHEELHOUSE (kept between runs; the first fills it from the index, later
+    runs ask the index only when the wheelhouse cannot satisfy the wheel's requirements by itself)."""
     WHEELHOUSE.mkdir(parents=True, exist_ok=True)
-    _run(
-        [
-            sys.executable,
-            "-m",
-            "pip",
-            "wheel",
-            "--quiet",
-            "--find-links",
-            str(WHEELHOUSE),
-            "-w",
-            str(WHEELHOUSE),
-            str(wheel),
-        ],
-        root,
-        1800,
-    )
+    fill = [sys.executable, "-m", "pip", "wheel", "--quiet", "--find-links", str(WHEELHOUSE), "-w", str(WHEELHOUSE)]
+    offline = subprocess.run([*fill, "--no-index", str(wheel)], cwd=root, capture_output=True, text=True, timeout=600)
+    if offline.returncode != 0:  # a requirement the wheelhouse lacks (or the first run): fill it from the index
+        _run([*fill, str(wheel)], root, 1800)
     for stale in WHEELHOUSE.glob("telasto-*.whl"):
         stale.unlink()  # only the wheel just built may be installed
 
@@ -69,6 +58,9 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     """A fresh venv (outside the repository) holding the wheel built from a clean clone of HEAD."""
     root = tmp_path_factory.mktemp("wheel")
     started = time.monotonic()
+    # The fresh venv is made while the wheel builds (two independent processes on a 2-core machine).
+    base_python = getattr(sys, "_base_executable", sys.executable)
+    venv = subprocess.Popen([base_python, "-m", "venv", str(root / "venv")], cwd=root, stderr=subprocess.PIPE)
     _run(["git", "clone", "--quiet", "--no-local", str(REPO), str(root / "src")], root, 120)
     _run(
         [sys.executable, "-m", "pip", "wheel", "--quiet", "--no-deps", "-w", str(root / "dist"), str(root / "src")],
@@ -78,10 +70,11 @@ def installed(tmp_path_factory: pytest.TempPathFactory) -> Iterator[Path]:
     built = time.monotonic()
     wheel = next((root / "dist").glob("telasto-*.whl"))
     _fill_wheelhouse(wheel, root)
-    base_python = getattr(sys, "_base_executable", sys.executable)
-    _run([base_python, "-m", "venv", str(root / "venv")], root, 120)
-    install = [str(root / "venv" / "bin" / "pip"), "install", "--quiet", "--no-index", "--find-links", str(WHEELHOUSE)]
-    _run([*install, str(wheel)], root, 1800, _outside_env(root))
+    assert venv.wait(120) == 0, venv.stderr.read() if venv.stderr else ""
+    # --no-compile: pip would byte-compile every module of every dependency (scipy, numba, pyarrow, ...) up
+    # front, half of the install's time; Python compiles the modules the tests import when they import them.
+    install = [str(root / "venv" / "bin" / "pip"), "install", "--quiet", "--no-compile", "--no-index"]
+    _run([*install, "--find-links", str(WHEELHOUSE), str(wheel)], root, 1800, _outside_env(root))
     print(f"\nwheel built in {built - started:.0f} s, venv installed in {time.monotonic() - built:.0f} s")
     yield root / "venv"
 
