@@ -17,7 +17,16 @@ from pathlib import Path
 
 import httpx
 import pytest
-from testkit.browser_tools import ARTIFACTS, VIEWPORT, changed_pixels, chromium, free_port, screenshot
+from testkit.browser_tools import (
+    ARTIFACTS,
+    VIEWPORT,
+    changed_pixels,
+    changed_screenshot,
+    chromium,
+    free_port,
+    screenshot,
+    settled_screenshot,
+)
 
 pytestmark = pytest.mark.e2e
 
@@ -169,14 +178,13 @@ def _check_run_page(page: object, served: Served, job_id: str) -> None:
     frame = page.frame_locator("#viewer")  # type: ignore[attr-defined]
     frame.get_by_text("Show track").wait_for()
     frame.locator("canvas").first.wait_for()
-    time.sleep(8.0)  # software WebGL: let the first frames and viser's fade-in finish
-    with_track = screenshot(page, f"e2e_run_{job_id}_with_track")
-    frame.get_by_role("checkbox").first.click()
-    time.sleep(4.0)
-    without_track = screenshot(page, f"e2e_run_{job_id}_without_track")
     box = page.locator("#viewer").bounding_box()  # type: ignore[attr-defined]
     assert box is not None
     area = (int(box["x"]), int(box["y"]), int(box["x"] + box["width"] * 0.6), int(box["y"] + box["height"]))
+    # software WebGL: let the first frames and viser's fade-in finish (until the view is still)
+    with_track = settled_screenshot(page, f"e2e_run_{job_id}_with_track", area, timeout_s=8.0)
+    frame.get_by_role("checkbox").first.click()
+    without_track = changed_screenshot(page, f"e2e_run_{job_id}_without_track", with_track, area, 1500, 4.0)
     assert changed_pixels(with_track, without_track, area) > 1500, "the 3D view does not show the track"
     csv = httpx.get(f"{served.url}/api/jobs/{job_id}/results.csv", timeout=30)
     assert csv.status_code == 200 and csv.text.lstrip('"').startswith("time_s")

@@ -14,7 +14,15 @@ import pytest
 from telasto.library.to_vehicle import seed_vehicle_rig
 from telasto.sim_contract.settings import SimSettings
 from telasto.viewer.wrap import wrap_for_view
-from testkit.browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from testkit.browser_tools import (
+    VIEWPORT,
+    changed_pixels,
+    changed_screenshot,
+    chromium,
+    screenshot,
+    settled_screenshot,
+    wait_for_canvas,
+)
 from testkit.fake_api import VEHICLE_ASSEMBLY, VEHICLE_JOB, FakeApi, served, vehicle_run
 from viewer_rigs import make_rig
 
@@ -45,11 +53,10 @@ def test_a_vehicle_run_is_drawn_and_replays(stack: Stack) -> None:
         wait_for_canvas(page)
         page.get_by_text("Follow vehicle").wait_for()
         page.get_by_text("succeeded", exact=False).first.wait_for()
-        time.sleep(6.0)  # SwiftShader needs a moment for the first frames (and viser fades the scene in)
-        with_track = screenshot(page, "vehicle_run_with_track")
+        # SwiftShader needs a moment for the first frames (and viser fades the scene in): until the view is still
+        with_track = settled_screenshot(page, "vehicle_run_with_track", CANVAS, timeout_s=6.0)
         page.get_by_role("checkbox").first.click()  # "Show track"
-        time.sleep(2.0)
-        without_track = screenshot(page, "vehicle_run_without_track")
+        without_track = changed_screenshot(page, "vehicle_run_without_track", with_track, CANVAS, 2000, timeout_s=2.0)
         assert changed_pixels(with_track, without_track, box=CANVAS) > 2000  # the belt round the suspension
         page.get_by_role("checkbox").first.click()
         page.get_by_role("button", name="Play").click()
@@ -67,10 +74,8 @@ def test_a_vehicle_assembly_opens_as_the_sled_at_its_start_pose(stack: Stack) ->
         wait_for_canvas(page)
         page.get_by_text("full vehicle, start pose", exact=False).wait_for()
         page.get_by_text("Follow vehicle").wait_for()
-        time.sleep(6.0)
-        with_track = screenshot(page, "vehicle_assembly_with_track")
+        with_track = settled_screenshot(page, "vehicle_assembly_with_track", CANVAS, timeout_s=6.0)
         page.get_by_role("checkbox").first.click()  # "Show track"
-        time.sleep(2.0)
-        without_track = screenshot(page, "vehicle_assembly_without_track")
+        without_track = changed_screenshot(page, "vehicle_assembly_without_track", with_track, CANVAS, 2000, 2.0)
         assert changed_pixels(with_track, without_track, box=CANVAS) > 2000  # the belt is drawn
         assert "⚠" not in page.inner_text("body")

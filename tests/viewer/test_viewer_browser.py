@@ -13,7 +13,15 @@ from dataclasses import dataclass
 import pytest
 from telasto.viewer import server as viewer_server
 from telasto.viewer.wrap import wrap_for_view
-from testkit.browser_tools import VIEWPORT, changed_pixels, chromium, screenshot, wait_for_canvas
+from testkit.browser_tools import (
+    VIEWPORT,
+    changed_pixels,
+    changed_screenshot,
+    chromium,
+    screenshot,
+    settled_screenshot,
+    wait_for_canvas,
+)
 from testkit.fake_api import FakeApi, served
 from viewer_rigs import make_rig
 
@@ -50,13 +58,13 @@ def test_assembly_view_draws_the_track_through_the_relay(stack: Stack) -> None:
     with chromium() as browser:
         page = _open(browser, f"{stack.base_url}/viewer/assembly/demo/")
         page.get_by_text("Show track").wait_for()
-        time.sleep(6.0)  # SwiftShader needs a moment for the first frames (and viser fades the scene in)
-        with_track = screenshot(page, "viewer_assembly_with_track")
-        page.get_by_role("checkbox").first.click()
-        time.sleep(2.0)
-        without_track = screenshot(page, "viewer_assembly_without_track")
         # Only the 3D canvas left of the panel counts: the belt covers thousands of pixels at this zoom.
-        assert changed_pixels(with_track, without_track, box=(0, 0, 880, 800)) > 3000
+        canvas = (0, 0, 880, 800)
+        # SwiftShader needs a moment for the first frames (and viser fades the scene in): until the view is still
+        with_track = settled_screenshot(page, "viewer_assembly_with_track", canvas, timeout_s=6.0)
+        page.get_by_role("checkbox").first.click()
+        without_track = changed_screenshot(page, "viewer_assembly_without_track", with_track, canvas, 3000, 2.0)
+        assert changed_pixels(with_track, without_track, box=canvas) > 3000
 
 
 def test_each_client_sees_its_own_selection(stack: Stack) -> None:
