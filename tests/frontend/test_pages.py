@@ -6,18 +6,16 @@ import re
 from pathlib import Path
 
 import pytest
-from fastapi import FastAPI
 from fastapi.testclient import TestClient
 from telasto.api.routers import pages
+from testkit.app import pages_alone
 
 STATIC = Path(pages.STATIC_DIR)
 
 
 @pytest.fixture
-def client() -> TestClient:
-    app = FastAPI()
-    app.include_router(pages.router)
-    return TestClient(app)
+def client(tmp_path: Path) -> TestClient:
+    return TestClient(pages_alone(tmp_path))
 
 
 @pytest.mark.parametrize(

@@ -10,13 +10,14 @@ from __future__ import annotations
 import json
 import math
 from collections.abc import Iterator
+from pathlib import Path
 from typing import Any
 
 import numpy as np
 import pytest
 from fastapi import FastAPI, HTTPException
 from fastapi.responses import HTMLResponse, Response, StreamingResponse
-from telasto.api.routers import pages
+from testkit.app import pages_alone
 from testkit.browser_tools import VIEWPORT, chromium, free_port, screenshot
 from testkit.fake_api import ServerThread
 
@@ -105,7 +106,7 @@ def _type1_job(job_id: int) -> dict[str, Any]:
     return {"job": job, "events": events, "csv": f"{header}\n{rows}\n".encode()}
 
 
-def _app(jobs: dict[int, dict[str, Any]]) -> FastAPI:
+def _app(jobs: dict[int, dict[str, Any]], storage_dir: Path) -> FastAPI:
     app = FastAPI()
 
     def find(job_id: int) -> dict[str, Any]:
@@ -131,18 +132,17 @@ def _app(jobs: dict[int, dict[str, Any]]) -> FastAPI:
     def results_csv(job_id: int) -> Response:
         return Response(find(job_id)["csv"], media_type="text/csv")
 
-    app.include_router(pages.router)
-    return app
+    return pages_alone(storage_dir, app)  # after the stand-ins: the pages' /viewer/ relay would match first
 
 
 @pytest.fixture(scope="module")
-def base_url() -> Iterator[str]:
+def base_url(tmp_path_factory: pytest.TempPathFactory) -> Iterator[str]:
     jobs = {1: _type1_job(1), 2: _vehicle_job(2, None), 3: _vehicle_job(3, "fresh-snow")}
     running = {**jobs[3]["job"], "id": 4, "state": "running", "progress": 0.5, "summary": None}
     jobs[4] = {"job": running, "events": jobs[3]["events"][:-1], "csv": b""}  # no final state yet
     assert jobs[2]["job"]["summary"]["kind"] == "type2" and jobs[3]["job"]["summary"]["kind"] == "type3"
     port = free_port()
-    server = ServerThread(_app(jobs), port)
+    server = ServerThread(_app(jobs, tmp_path_factory.mktemp("pages")), port)
     server.start()
     try:
         yield f"http://127.0.0.1:{port}"

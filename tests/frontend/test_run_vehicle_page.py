@@ -6,9 +6,9 @@ import re
 from pathlib import Path
 
 import pytest
-from fastapi import FastAPI
 from fastapi.testclient import TestClient
 from telasto.api.routers import pages
+from testkit.app import pages_alone
 
 HERE = Path(__file__).resolve().parent
 JS = Path(pages.STATIC_DIR) / "js"
@@ -16,10 +16,8 @@ CONTRACTS = Path(__file__).resolve().parents[2] / "docs" / "CONTRACTS.md"
 
 
 @pytest.fixture
-def client() -> TestClient:
-    app = FastAPI()
-    app.include_router(pages.router)
-    return TestClient(app)
+def client(tmp_path: Path) -> TestClient:
+    return TestClient(pages_alone(tmp_path))
 
 
 def test_the_run_page_has_a_hidden_vehicle_section_its_module_fills(client: TestClient) -> None:

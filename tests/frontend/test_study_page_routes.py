@@ -14,6 +14,7 @@ from telasto.api.deps import get_engine
 from telasto.api.routers import pages
 from telasto.db.models_studies import Study
 from telasto.db.session import session_factory
+from testkit.app import pages_alone
 
 HERE = Path(__file__).resolve().parent
 
@@ -118,11 +119,9 @@ def test_unknown_study_is_a_friendly_404_page(db_client: tuple[TestClient, Engin
     assert '<nav aria-label="Main">' in html
 
 
-def test_study_page_without_a_database_still_renders() -> None:
+def test_study_page_without_a_database_still_renders(tmp_path: Path) -> None:
     """The page router alone (no migrated database): the page asks the API itself and shows its own 404."""
-    app = FastAPI()
-    app.include_router(pages.router)
-    response = TestClient(app).get("/studies/5")
+    response = TestClient(pages_alone(tmp_path)).get("/studies/5")
     assert response.status_code == 200 and '<span id="study-id">5</span>' in response.text
 
 

@@ -30,3 +30,17 @@ def app_on(
         app.dependency_overrides[get_queue] = lambda: make_queue(Settings(storage_dir=queue_dir))
     app.dependency_overrides.update(overrides or {})
     return app
+
+
+def pages_alone(storage_dir: Path, app: FastAPI | None = None) -> FastAPI:
+    """The pages router alone (or after ``app``'s own routes), its settings on ``storage_dir``: a fresh folder,
+    no database, so a page's access check cannot say and the page shows its shell.
+
+    Why not the defaults: the session's storage folder gets a database once any test runs a CLI command on
+    it, and the page for run 42 then answered 404 - in an order of the tests CI does not run, a subset did."""
+    from telasto.api.routers import pages
+
+    app = app or FastAPI()
+    app.include_router(pages.router)
+    app.state.settings = Settings(storage_dir=storage_dir)
+    return app
