@@ -178,3 +178,42 @@ def test_a_thinned_read_answers_only_streams_that_want_the_latest_poses(
         assert live.reads == 1
         assert [f["kind"] for f in live.batch(session, job_id, 0)[2]] == all_kinds  # a full stream reads again
         assert live.reads == 2
+
+
+def test_a_poll_the_window_answers_takes_no_thread(
+    sessions: sessionmaker[Session], queue: JobQueue, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Twenty streams poll five times a second: a poll the shared window answers stays on the event loop; a
+    database read, or a token's look-up that is due, goes to a thread."""
+    import asyncio
+
+    import anyio.to_thread
+    from telasto.api.routers import jobs as jobs_router
+    from telasto.auth.access import SYSTEM_SCOPE
+
+    job_id = finished_job(sessions, queue)
+    live = LiveEvents(max_age_s=60.0, clock=Clock())
+    with sessions() as session:
+        expected = live.batch(session, job_id, 0)[2]
+    hops: list[str] = []
+    real = anyio.to_thread.run_sync
+
+    async def counting(func: object, *args: object, **kwargs: object) -> object:
+        hops.append(getattr(func, "__name__", "?"))
+        return await real(func, *args, **kwargs)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(anyio.to_thread, "run_sync", counting)
+    events, exhausted = asyncio.run(
+        jobs_router._poll(live, sessions, jobs_router.StreamAccess(SYSTEM_SCOPE), job_id, 0, False)
+    )
+    assert (events, exhausted, hops) == (expected, False, [])
+
+    class DueAccess(jobs_router.StreamAccess):
+        def due(self) -> bool:  # a token look-up is due (its own test: tests/auth, a revoked stream)
+            return True
+
+        def bind(self, session: Session) -> None:
+            bind_scope(session, self.scope)
+
+    assert asyncio.run(jobs_router._poll(live, sessions, DueAccess(SYSTEM_SCOPE), job_id, 0, False))[0] == expected
+    assert hops == ["_fetch_events"]

@@ -18,7 +18,10 @@ FRAME_CHARS = 100_000  # a pose event of a few hundred frames
 
 
 class CatchUpBatch:
-    """Stands in for ``LiveEvents``: ten large events, then the final state."""
+    """Stands in for ``LiveEvents``: ten large events, then the final state (read in a thread: no window)."""
+
+    def cached(self, *_args: Any) -> None:
+        return None
 
     def batch(
         self, session: Session, job_id: int, seq: int, latest_poses: bool = False

@@ -24,7 +24,7 @@ import telasto_jobs.interface as interface
 from sqlalchemy.orm import Session
 from telasto_jobs.interface import JobNotFoundError
 
-from telasto.auth.access import READ, scope_of
+from telasto.auth.access import READ, Scope, scope_of
 
 EVICT_AFTER_S = 30.0
 BATCH_EVENTS = 500
@@ -79,6 +79,18 @@ class LiveEvents:
 
         ``latest_poses``: the stream shows only the newest pose (``?poses=latest``); a catch-up read then
         skips the data of the batch's other pose events (the newest events' window is shared as it is)."""
+        answer = self.cached(scope_of(session), job_id, seq, latest_poses)
+        if answer is not None:
+            return answer
+        window = self._read(session, job_id, seq, self.clock(), latest_poses)
+        return window.state, window.last_seq, [frame for frame in window.frames if frame["seq"] > seq]
+
+    def cached(
+        self, scope: Scope, job_id: int, seq: int, latest_poses: bool = False
+    ) -> tuple[str, int, list[dict[str, Any]]] | None:
+        """``batch``'s answer from a kept window, or None when it takes a database read. No I/O: an event
+        stream asks this on the event loop and goes to a worker thread only for a read (most polls of twenty
+        streams are answered here, and each thread-pool hop is a wait for a thread and the GIL)."""
         now = self.clock()
         with self._lock:
             window = self._windows.get(job_id)
@@ -88,8 +100,8 @@ class LiveEvents:
                 window = self._catch_up.get((job_id, seq, latest_poses))
                 window = window if window is not None and now - window.read_at < CATCH_UP_AGE_S else None
         if window is None:
-            window = self._read(session, job_id, seq, now, latest_poses)
-        elif not scope_of(session).can(READ, window.project_id):
+            return None
+        if not scope.can(READ, window.project_id):
             raise JobNotFoundError(f"job {job_id} does not exist")
         return window.state, window.last_seq, [frame for frame in window.frames if frame["seq"] > seq]
 

@@ -172,9 +172,13 @@ class StreamAccess:
     token: str | None = None
     checked_at: float = -math.inf
 
+    def due(self) -> bool:
+        """The token is to be looked up again (a database read) before the next answer."""
+        return self.token is not None and time.monotonic() - self.checked_at >= ACCESS_RECHECK_S
+
     def bind(self, session: Session) -> None:
         now = time.monotonic()
-        if self.token is not None and now - self.checked_at >= ACCESS_RECHECK_S:
+        if self.due():
             principal = auth_service.principal_for_token(session, self.token)
             if principal is None:
                 raise JobNotFoundError("the stream's token was revoked")
@@ -226,9 +230,30 @@ def _fetch_events(
     """Events after ``seq`` and whether the stream is exhausted (job finished, nothing left to send)."""
     with sessions() as session:
         access.bind(session)
-        state, last_seq, events = live.batch(session, job_id, seq, latest_poses)
-        exhausted = not events and state in FINAL_STATES and seq >= last_seq
-    return events, exhausted
+        return _outcome(live.batch(session, job_id, seq, latest_poses), seq)
+
+
+def _outcome(answer: tuple[str, int, list[dict[str, Any]]], seq: int) -> tuple[list[dict[str, Any]], bool]:
+    """A batch's events and whether the stream is exhausted (job finished, nothing left to send)."""
+    state, last_seq, events = answer
+    return events, not events and state in FINAL_STATES and seq >= last_seq
+
+
+async def _poll(
+    live: LiveEvents,
+    sessions: sessionmaker[Session],
+    access: StreamAccess,
+    job_id: int,
+    seq: int,
+    latest_poses: bool,
+) -> tuple[list[dict[str, Any]], bool]:
+    """One poll: from the shared window on the event loop when it can answer (no I/O), else in a thread."""
+    cached = None if access.due() else live.cached(access.scope, job_id, seq, latest_poses)
+    if cached is not None:
+        return _outcome(cached, seq)
+    return await anyio.to_thread.run_sync(
+        _fetch_events, live, sessions, access, job_id, seq, latest_poses, limiter=_stream_limiter()
+    )
 
 
 def latest_poses_only(events: list[dict[str, Any]]) -> list[dict[str, Any]]:
@@ -276,9 +301,7 @@ async def _event_stream(
     seq, idle_s, outage_s = after, 0.0, 0.0
     while True:
         try:
-            events, exhausted = await anyio.to_thread.run_sync(
-                _fetch_events, live, sessions, access, job_id, seq, latest_poses, limiter=_stream_limiter()
-            )
+            events, exhausted = await _poll(live, sessions, access, job_id, seq, latest_poses)
         except JobError:  # the job is gone or no longer readable
             return
         except (DBAPIError, DisconnectionError) as exc:  # the database is away: wait for it, then go on
