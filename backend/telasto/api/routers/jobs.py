@@ -178,7 +178,7 @@ class StreamAccess:
 
     def bind(self, session: Session) -> None:
         now = time.monotonic()
-        if self.due():
+        if self.token is not None and self.due():
             principal = auth_service.principal_for_token(session, self.token)
             if principal is None:
                 raise JobNotFoundError("the stream's token was revoked")
