@@ -8,7 +8,11 @@ the path), tension N."""
 from __future__ import annotations
 
 import math
+import signal
+import threading
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from typing import Any, cast
 
 import numpy as np
@@ -65,13 +69,46 @@ def solve(mbs: Any, simulation: Any, integrator: str) -> str | None:
 
     exu.config.printToConsole = False
     try:
-        with threadpool_limits(limits=1, user_api="blas"):
-            exu.SolveDynamic(mbs, simulation, solverType=_solver_type(integrator))
+        with threadpool_limits(limits=1, user_api="blas"), noting_interrupts() as interrupted:
+            try:
+                exu.SolveDynamic(mbs, simulation, solverType=_solver_type(integrator))
+            except Exception as exc:
+                if interrupted:  # Ctrl-C reached Python inside Exudyn's call of the pre-step: not a divergence
+                    raise KeyboardInterrupt from exc
+                raise
         return None
     except Exception as exc:  # the solver reports a blown-up state as an exception: that is divergence
         return f"solver stopped: {str(exc).splitlines()[0] if str(exc) else type(exc).__name__}"
     finally:
         exu.config.printToConsole = True
+
+
+@contextmanager
+def noting_interrupts() -> Iterator[list[bool]]:
+    """A list that gets an entry when SIGINT (Ctrl-C) arrives meanwhile; the interrupt still raises.
+
+    Why: a Ctrl-C that reaches Python while Exudyn calls the pre-step user function becomes a solver error
+    ("returned a result with an exception set"), which ``solve`` would report as a divergence; the CLI then
+    said "diverged" (exit 1) for about one Ctrl-C in eight instead of "interrupted" (130). Only in the main
+    thread with Python's default handler in place (a worker's own handlers are left alone)."""
+    noted: list[bool] = []
+    if threading.current_thread() is not threading.main_thread():
+        yield noted
+        return
+    previous = signal.getsignal(signal.SIGINT)
+    if previous is not signal.default_int_handler:
+        yield noted
+        return
+
+    def note(signum: int, frame: Any) -> None:
+        noted.append(True)
+        signal.default_int_handler(signum, frame)
+
+    signal.signal(signal.SIGINT, note)
+    try:
+        yield noted
+    finally:
+        signal.signal(signal.SIGINT, previous)
 
 
 def simulate(
