@@ -9,6 +9,8 @@ private PostgreSQL and Redis servers (``tests/faults/servers.py``) on 127.0.0.1:
 ``--baseline DIR`` also runs the same load against an API started from another checkout of telasto (e.g.
 ``git archive <commit> backend jobs``), in alternating rounds on the same servers and workers, so that a
 before/after comparison shares the machine's load. Prints p50/p99 per route and errors per round.
+``--processes N`` (``--baseline-processes N``) runs that code's API as N uvicorn processes on its port, as
+``telasto serve --processes N`` does; ``--reads-csv FILE`` writes every read, to see when the slow ones came.
 
     PYTHONPATH=tests python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
 
@@ -21,6 +23,7 @@ from __future__ import annotations
 import argparse
 import asyncio
 import contextlib
+import csv
 import multiprocessing
 import os
 import platform
@@ -31,7 +34,7 @@ import time
 from collections import defaultdict
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
-from typing import Any
+from typing import Any, NamedTuple
 
 import httpx
 from faults.servers import PrivatePostgres, PrivateRedis
@@ -69,13 +72,20 @@ def page_visits(job_id: int) -> list[list[tuple[str, str]]]:
     ]
 
 
+class Read(NamedTuple):
+    at_s: float  # since the round's start
+    latency_s: float
+    route: str
+    app_s: float | None  # the app's own time (Server-Timing), None without the header
+
+
 class Recorder:
     def __init__(self) -> None:
         self.latencies: dict[str, list[float]] = defaultdict(list)
         self.errors: dict[str, int] = defaultdict(int)
         self.failures: dict[str, int] = defaultdict(int)  # errors by kind (timeouts, status codes)
         self.opened = time.monotonic()  # the round's start: reads are also kept by their time since it
-        self.timed_reads: list[tuple[float, float]] = []  # (s since the round's start, latency s)
+        self.timed_reads: list[Read] = []  # every read, by its time since the round's start
         self.server_s: list[float] = []  # the app's own time of each read (its Server-Timing header), s
         self.api_cpu_s = 0.0  # the API process's CPU time over the round (reads and streams), s
 
@@ -96,6 +106,7 @@ async def browse(
     while time.monotonic() < until:
         for label, path in rng.choice(page_visits(rng.choice(job_ids))):
             started = time.monotonic()
+            server = None
             try:
                 answer = await client.get(path)
                 ok = answer.status_code == 200
@@ -107,7 +118,7 @@ async def browse(
                 ok = False
                 rec.failures[f"{label}: {type(exc).__name__}"] += 1
             rec.latencies[label].append(time.monotonic() - started)
-            rec.timed_reads.append((started - rec.opened, time.monotonic() - started))
+            rec.timed_reads.append(Read(started - rec.opened, time.monotonic() - started, label, server))
             rec.errors[label] += 0 if ok else 1
         await asyncio.sleep(rng.uniform(0.3, 0.9))
 
@@ -182,8 +193,8 @@ def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0) -> str
     """p50 / p99 ms of the reads started in each ``bin_s`` of the rounds (pooled over the rounds)."""
     bins: dict[int, list[float]] = defaultdict(list)
     for rec, _ in rounds:
-        for offset, latency in rec.timed_reads:
-            bins[int(offset // bin_s)].append(latency)
+        for read in rec.timed_reads:
+            bins[int(read.at_s // bin_s)].append(read.latency_s)
     return ", ".join(
         f"{k * bin_s:g}-{(k + 1) * bin_s:g} s {percentile(v, 0.5):.0f}/{percentile(v, 0.99):.0f} ms (n {len(v)})"
         for k, v in sorted(bins.items())
@@ -194,6 +205,12 @@ def cpu_seconds(pid: int) -> float:
     """User + system CPU time of a process so far (Linux ``/proc/<pid>/stat``), s."""
     fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
     return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def api_cpu_seconds(pid: int) -> float:
+    """CPU time so far of the API: its process and, with several (uvicorn's ``--workers``), its children, s."""
+    children = Path(f"/proc/{pid}/task/{pid}/children").read_text().split()
+    return cpu_seconds(pid) + sum(cpu_seconds(int(child)) for child in children)
 
 
 def running_jobs(team: Topology) -> list[int]:
@@ -241,9 +258,9 @@ async def measured_round(
     stop = asyncio.Event()
     sampler = asyncio.create_task(busy_sampler(team, samples, stop))
     assert team.api is not None
-    cpu_before = cpu_seconds(team.api.pid)
+    cpu_before = api_cpu_seconds(team.api.pid)
     rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams)
-    rec.api_cpu_s = cpu_seconds(team.api.pid) - cpu_before
+    rec.api_cpu_s = api_cpu_seconds(team.api.pid) - cpu_before
     stop.set()
     await sampler
     return rec, samples
@@ -308,6 +325,22 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             )
 
 
+def write_reads(results: dict[str, list[tuple[Recorder, list[int]]]], path: Path) -> None:
+    """Every read as a CSV row (``--reads-csv``): to find when the slow ones came, and whether together.
+
+    ``monotonic_s`` is the machine's ``CLOCK_MONOTONIC`` (shared by every process on Linux), so the rows line
+    up with times another process logs with ``time.monotonic()`` (a profiler, a probe in the API)."""
+    with path.open("w", encoding="utf-8", newline="") as out:
+        rows = csv.writer(out)
+        rows.writerow(["code", "round", "at_s", "monotonic_s", "latency_ms", "app_ms", "route"])
+        for name, rounds in results.items():
+            for index, (rec, _) in enumerate(rounds):
+                for read in rec.timed_reads:
+                    app_ms = "" if read.app_s is None else f"{read.app_s * 1e3:.2f}"
+                    at = f"{read.at_s:.4f}", f"{rec.opened + read.at_s:.4f}"
+                    rows.writerow([name, index, *at, f"{read.latency_s * 1e3:.2f}", app_ms, read.route])
+
+
 def worker_tasks(team: Topology) -> list[int]:
     """Every thread of the worker processes and of their children (Linux: niceness is per thread)."""
     parents = {worker.pid for worker in team.workers}
@@ -343,6 +376,7 @@ async def run_rounds(team: Topology, codes: dict[str, Path], args: argparse.Name
         for name, root in order:
             set_worker_niceness(team, own_niceness if name == "current" else args.baseline_worker_nice)
             team.code_root = root
+            team.api_processes = args.processes if name == "current" else args.baseline_processes
             team.start_api()
             try:
                 with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as streams:
@@ -367,6 +401,9 @@ def main() -> None:
         default=0,
         help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)",
     )
+    parser.add_argument("--reads-csv", type=Path, help="also write every read (its time, latency, route) here")
+    parser.add_argument("--processes", type=int, default=1, help="this checkout's API processes (telasto serve)")
+    parser.add_argument("--baseline-processes", type=int, default=1, help="the baseline API's processes")
     args = parser.parse_args()
     codes = {"current": REPO} if args.baseline is None else {"baseline": args.baseline, "current": REPO}
     postgres, redis = PrivatePostgres(), PrivateRedis(appendonly=False)
@@ -389,7 +426,10 @@ def main() -> None:
         team.start_worker()
         team.start_worker()
         wait_for_progress(team, workers=2)
-        print_table(asyncio.run(run_rounds(team, codes, args)), args)
+        results = asyncio.run(run_rounds(team, codes, args))
+        print_table(results, args)
+        if args.reads_csv:
+            write_reads(results, args.reads_csv)
     finally:
         if "team" in locals():
             team.close()

@@ -55,6 +55,9 @@ class Settings(BaseSettings):
     )
     host: str = Field(default="127.0.0.1", description="bind address of the HTTP server")
     port: int = Field(default=8000, ge=1, le=65535, description="HTTP port")
+    api_processes: int = Field(
+        default=1, ge=1, le=64, description="HTTP server processes on the one port (team mode: PostgreSQL)"
+    )
     viewer_port: int = Field(default=8080, ge=1, le=65535, description="port of the viser 3D view")
     worker_concurrency: int = Field(default=1, ge=1, le=64, description="simulation jobs run at once per worker")
     worker_nice: int = Field(

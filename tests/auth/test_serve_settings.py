@@ -5,6 +5,7 @@ Nothing binds a port here: ``uvicorn.run`` is replaced by a recorder of what it 
 
 from __future__ import annotations
 
+import os
 from pathlib import Path
 from typing import Any
 
@@ -48,3 +49,30 @@ def test_serve_hands_uvicorn_an_app_made_with_those_settings(
     assert isinstance(settings, Settings)
     assert (settings.host, settings.port, settings.auth_required) == ("0.0.0.0", 8124, True)
     assert "team mode" in capsys.readouterr().out
+
+
+def test_several_processes_get_the_app_by_name_and_the_options_by_environment(
+    monkeypatch: pytest.MonkeyPatch, tmp_path: Path
+) -> None:
+    from telasto.cli import library_cmds
+
+    calls: list[tuple[Any, dict[str, Any]]] = []
+    prepared: list[str] = []
+    monkeypatch.setattr(uvicorn, "run", lambda app, **options: calls.append((app, options)))
+    monkeypatch.setattr(library_cmds, "_prepare_database", lambda settings: prepared.append(settings.database_kind))
+    for key in ("TELASTO_HOST", "TELASTO_PORT", "TELASTO_API_PROCESSES", "TELASTO_PREPARE_DATABASE"):
+        monkeypatch.setenv(key, "")  # recorded, so that what the command puts in is taken out after the test
+        monkeypatch.delenv(key)
+    base = Settings(storage_dir=tmp_path, database_url="postgresql+psycopg://u@db/x", embedded_worker=False)
+    monkeypatch.setattr(library_cmds, "get_settings", lambda: base)
+    assert cli_main(["serve", "--host", "0.0.0.0", "--port", "8125", "--processes", "3"]) == 0
+    [(app, options)] = calls
+    assert app == library_cmds.APP_FACTORY and options["factory"] and options["workers"] == 3
+    assert prepared == ["postgresql"], "migrated and seeded once, before the processes start"
+    assert {key: os.environ[key] for key in ("TELASTO_HOST", "TELASTO_PORT", "TELASTO_PREPARE_DATABASE")} == {
+        "TELASTO_HOST": "0.0.0.0",
+        "TELASTO_PORT": "8125",
+        "TELASTO_PREPARE_DATABASE": "false",
+    }
+    child = Settings(storage_dir=tmp_path, database_url="postgresql+psycopg://u@db/x", embedded_worker=False)
+    assert (child.host, child.port, child.api_processes, child.prepare_database) == ("0.0.0.0", 8125, 3, False)

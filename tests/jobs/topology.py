@@ -39,6 +39,7 @@ class Topology:
     orphan_grace_s: float = 30.0  # a queued job whose message was lost is re-sent after this (fault tests: short)
     runner: str | None = FAKE_RUNNER  # None: the real simulation
     code_root: Path = REPO  # whose telasto the API runs (the load benchmark compares two checkouts)
+    api_processes: int = 1  # uvicorn's --workers: the API's processes on the one port
     port: int = field(default_factory=free_port)
     api: subprocess.Popen[bytes] | None = None
     workers: list[subprocess.Popen[bytes]] = field(default_factory=list)
@@ -85,6 +86,8 @@ class Topology:
             "--log-level",
             "warning",
         ]
+        if self.api_processes > 1:
+            command += ["--workers", str(self.api_processes)]
         if self.token is None and not self.database_url.startswith("sqlite"):
             self.token = team_token(self.database_url)
         log = self._log("api")

@@ -5,12 +5,14 @@ its API (as the token's user); else the database of the settings (``TELASTO_DATA
 SQLite file), migrated and seeded first, as the administrator in one project (``--project``, default
 ``default``): names resolve there, then in ``builtin``, exactly as for the API's ``?project=``; other projects'
 items are neither seen nor touched. ``db upgrade`` migrates and seeds (``telasto.library.seed.prepare_database``).
-``serve --host/--port`` go into the app's ``Settings`` (a non-local ``--host`` turns team mode on).
+``serve --host/--port/--processes`` go into the app's ``Settings`` (a non-local ``--host`` turns team mode on;
+``--processes N`` runs N uvicorn processes on the port, team mode only, the database prepared once before).
 """
 
 from __future__ import annotations
 
 import argparse
+import os
 import sys
 from pathlib import Path
 from typing import Any
@@ -21,21 +23,43 @@ from telasto.cli.local_backend import KIND_CHOICES
 from telasto.cli.options import add_json, print_json
 from telasto.config import Settings, get_settings
 
+OPTION_OF_FIELD = {"api_processes": "processes"}  # the settings field -> its ``telasto serve`` option
 
-def serve_settings(host: str | None, port: int | None, base: Settings | None = None) -> Settings:
-    """The settings ``telasto serve`` builds the app with: ``base`` (the environment's) with ``--host`` and
-    ``--port`` put in, so team-mode detection (``Settings.auth_required``) sees the real bind address."""
+
+def serve_settings(
+    host: str | None, port: int | None, base: Settings | None = None, processes: int | None = None
+) -> Settings:
+    """The settings ``telasto serve`` builds the app with: ``base`` (the environment's) with ``--host``,
+    ``--port`` and ``--processes`` put in, so team-mode detection (``Settings.auth_required``) sees the real
+    bind address."""
     from pydantic import ValidationError
 
     base = base or get_settings()
     values = base.model_dump()
-    values.update({key: value for key, value in (("host", host), ("port", port)) if value is not None})
+    options = (("host", host), ("port", port), ("api_processes", processes))
+    values.update({key: value for key, value in options if value is not None})
     try:
-        return Settings.model_validate(values)
+        settings = Settings.model_validate(values)
     except ValidationError as exc:
         problem = exc.errors()[0]
         field = ".".join(str(part) for part in problem["loc"]) or "settings"
-        raise CliError(f"--{field}: {problem['msg']}") from exc
+        raise CliError(f"--{OPTION_OF_FIELD.get(field, field)}: {problem['msg']}") from exc
+    check_processes(settings)
+    return settings
+
+
+def check_processes(settings: Settings) -> None:
+    """Several server processes share one database and queue: only team mode's PostgreSQL is made for that
+    (SQLite takes one writer at a time), and each process would start an embedded worker of its own."""
+    if settings.api_processes == 1:
+        return
+    if settings.database_kind == "sqlite":
+        raise CliError("--processes: more than one server process needs team mode's PostgreSQL (TELASTO_DATABASE_URL)")
+    if settings.embedded_worker:
+        raise CliError(
+            "--processes: more than one server process needs TELASTO_EMBEDDED_WORKER=false "
+            "(each would start a worker; run the workers with `telasto worker`)"
+        )
 
 
 def cmd_serve(args: argparse.Namespace) -> int:
@@ -43,11 +67,48 @@ def cmd_serve(args: argparse.Namespace) -> int:
 
     from telasto.api.app import create_app
 
-    settings = serve_settings(args.host, args.port)
+    settings = serve_settings(args.host, args.port, processes=args.processes)
     mode = "team mode (log-in required)" if settings.auth_required else "embedded mode"
-    print(f"telasto on http://{settings.host}:{settings.port} · {mode}", flush=True)
-    uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+    count = f" · {settings.api_processes} processes" if settings.api_processes > 1 else ""
+    print(f"telasto on http://{settings.host}:{settings.port} · {mode}{count}", flush=True)
+    if settings.api_processes == 1:
+        uvicorn.run(create_app(settings), host=settings.host, port=settings.port, log_level="info")
+        return 0
+    if settings.prepare_database:  # once, here: the processes would each migrate and seed at the same moment
+        _prepare_database(settings)
+    os.environ.update(process_environment(settings))
+    uvicorn.run(
+        APP_FACTORY,
+        factory=True,
+        workers=settings.api_processes,
+        host=settings.host,
+        port=settings.port,
+        log_level="info",
+    )
     return 0
+
+
+APP_FACTORY = "telasto.api.app:create_app"  # what each server process imports (uvicorn's --workers need a name)
+
+
+def process_environment(settings: Settings) -> dict[str, str]:
+    """What the server processes read their settings from, on top of this one's environment (they import the
+    app and build it from ``Settings()``): the options given here, and no second migration and seeding."""
+    return {
+        "TELASTO_HOST": settings.host,
+        "TELASTO_PORT": str(settings.port),
+        "TELASTO_API_PROCESSES": str(settings.api_processes),
+        "TELASTO_PREPARE_DATABASE": "false",
+    }
+
+
+def _prepare_database(settings: Settings) -> None:
+    from telasto.library.seed import prepare_database
+
+    try:
+        prepare_database(settings.resolved_database_url)
+    except Exception as exc:
+        raise CliError(f"serve: the database could not be prepared: {type(exc).__name__}: {exc}") from exc
 
 
 def cmd_db_upgrade(args: argparse.Namespace) -> int:
@@ -127,6 +188,12 @@ def register(sub: Any) -> None:  # sub: argparse._SubParsersAction
     serve = sub.add_parser("serve", help="run the web server (and, embedded, a worker and the 3D view)")
     serve.add_argument("--host", default=None, help="bind address (default TELASTO_HOST; non-local: team mode)")
     serve.add_argument("--port", type=int, default=None, help="HTTP port (default TELASTO_PORT)")
+    serve.add_argument(
+        "--processes",
+        type=int,
+        default=None,
+        help="server processes on the port (default TELASTO_API_PROCESSES, 1; more: team mode only)",
+    )
     serve.set_defaults(func=cmd_serve)
     db = sub.add_parser("db", help="database maintenance")
     db_sub = db.add_subparsers(dest="db_command", required=True)
