@@ -10,7 +10,8 @@ private PostgreSQL and Redis servers (``tests/faults/servers.py``) on 127.0.0.1:
 ``git archive <commit> backend jobs``), in alternating rounds on the same servers and workers, so that a
 before/after comparison shares the machine's load. Prints p50/p99 per route and errors per round.
 ``--processes N`` (``--baseline-processes N``) runs that code's API as N uvicorn processes on its port, as
-``telasto serve --processes N`` does; ``--reads-csv FILE`` writes every read, to see when the slow ones came.
+``telasto serve --processes N`` does; ``--reads-csv FILE`` writes every read, to see when the slow ones came;
+``--ramp-s S`` starts the users and their streams at seeded moments within S s (default 0: all at once).
 
     PYTHONPATH=tests python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
 
@@ -100,9 +101,17 @@ def server_time_s(answer: httpx.Response) -> float | None:
     return None
 
 
+def arrivals(users: int, ramp_s: float, seed: int) -> list[float]:
+    """When each user starts, s after the round's start (seeded): spread over ``ramp_s``, as users who arrive one
+    by one; 0: all at the same instant (the worst case, every user's first page and stream together)."""
+    rng = random.Random(seed * 7919 + 1)
+    return [rng.uniform(0.0, ramp_s) if ramp_s > 0 else 0.0 for _ in range(users)]
+
+
 async def browse(
-    client: httpx.AsyncClient, rng: random.Random, job_ids: list[int], until: float, rec: Recorder
+    client: httpx.AsyncClient, rng: random.Random, job_ids: list[int], until: float, rec: Recorder, delay_s: float
 ) -> None:
+    await asyncio.sleep(delay_s)
     while time.monotonic() < until:
         for label, path in rng.choice(page_visits(rng.choice(job_ids))):
             started = time.monotonic()
@@ -123,8 +132,10 @@ async def browse(
         await asyncio.sleep(rng.uniform(0.3, 0.9))
 
 
-async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Recorder) -> None:
-    """One SSE stream held open; its time to the first event is recorded, and every event counted."""
+async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Recorder, delay_s: float) -> None:
+    """One SSE stream held open (from ``delay_s``, its user's arrival); its time to the first event is recorded,
+    and every event counted."""
+    await asyncio.sleep(delay_s)
     started = time.monotonic()
     try:
         url = f"/api/jobs/{job_id}/events?poses=latest"  # as the run page asks (run.js)
@@ -144,40 +155,52 @@ async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Reco
 
 
 async def follow_all(
-    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+    base_url: str, headers: dict[str, str], job_ids: list[int], delays: list[float], seconds: float
 ) -> Recorder:
     rec = Recorder()
     until = time.monotonic() + seconds
     rec.opened = time.monotonic()
-    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
+    limits = httpx.Limits(max_connections=len(delays) + 4, keepalive_expiry=KEEPALIVE_S)
     async with httpx.AsyncClient(base_url=base_url, headers=headers, timeout=30, limits=limits) as client:
-        await asyncio.gather(*(follow(client, job_ids[user % len(job_ids)], until, rec) for user in range(users)))
+        await asyncio.gather(
+            *(follow(client, job_ids[user % len(job_ids)], until, rec, delay) for user, delay in enumerate(delays))
+        )
     return rec
 
 
 def follow_in_process(
-    base_url: str, headers: dict[str, str], job_ids: list[int], users: int, seconds: float
+    base_url: str, headers: dict[str, str], job_ids: list[int], delays: list[float], seconds: float
 ) -> tuple[dict[str, list[float]], dict[str, int], dict[str, int]]:
     """The users' SSE streams, in a process of their own (latencies, errors, failures as plain dicts).
 
     Why a process: in the users' process the streams' catch-up (megabytes of pose frames per stream when it
     opens) kept its one event loop busy, and the page timers then counted that client-side parsing as the
     server's latency. Each browser tab has its own; the server gets the same requests either way."""
-    rec = asyncio.run(follow_all(base_url, headers, job_ids, users, seconds))
+    rec = asyncio.run(follow_all(base_url, headers, job_ids, delays, seconds))
     return dict(rec.latencies), dict(rec.errors), dict(rec.failures)
 
 
 async def load_round(
-    team: Topology, users: int, seconds: float, job_ids: list[int], seed: int, streams: ProcessPoolExecutor
+    team: Topology,
+    users: int,
+    seconds: float,
+    job_ids: list[int],
+    seed: int,
+    streams: ProcessPoolExecutor,
+    ramp_s: float = 0.0,
 ) -> Recorder:
     rec = Recorder()
+    delays = arrivals(users, ramp_s, seed)
     following = asyncio.get_running_loop().run_in_executor(
-        streams, follow_in_process, team.base_url, team.headers, job_ids, users, seconds
+        streams, follow_in_process, team.base_url, team.headers, job_ids, delays, seconds
     )
     until = time.monotonic() + seconds
     limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
     async with httpx.AsyncClient(base_url=team.base_url, headers=team.headers, timeout=30, limits=limits) as client:
-        tasks = [browse(client, random.Random(seed * 1000 + user), job_ids, until, rec) for user in range(users)]
+        tasks = [
+            browse(client, random.Random(seed * 1000 + user), job_ids, until, rec, delays[user])
+            for user in range(users)
+        ]
         await asyncio.gather(*tasks)
     latencies, errors, failures = await following
     for name, values in latencies.items():
@@ -259,7 +282,7 @@ async def measured_round(
     sampler = asyncio.create_task(busy_sampler(team, samples, stop))
     assert team.api is not None
     cpu_before = api_cpu_seconds(team.api.pid)
-    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams)
+    rec = await load_round(team, args.users, args.seconds, running_jobs(team) or [1], seed, streams, ramp_s=args.ramp_s)
     rec.api_cpu_s = api_cpu_seconds(team.api.pid) - cpu_before
     stop.set()
     await sampler
@@ -400,6 +423,12 @@ def main() -> None:
         type=int,
         default=0,
         help="the workers' niceness in the baseline's rounds (default 0: before worker_nice)",
+    )
+    parser.add_argument(
+        "--ramp-s",
+        type=float,
+        default=0.0,
+        help="users and their streams start at seeded moments within this many s (default 0: all at once)",
     )
     parser.add_argument("--reads-csv", type=Path, help="also write every read (its time, latency, route) here")
     parser.add_argument("--processes", type=int, default=1, help="this checkout's API processes (telasto serve)")

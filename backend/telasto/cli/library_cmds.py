@@ -24,6 +24,7 @@ from telasto.cli.options import add_json, print_json
 from telasto.config import Settings, get_settings
 
 OPTION_OF_FIELD = {"api_processes": "processes"}  # the settings field -> its ``telasto serve`` option
+APP_FACTORY = "telasto.api.app:create_app"  # what each server process imports (uvicorn's --workers need a name)
 
 
 def serve_settings(
@@ -86,9 +87,6 @@ def cmd_serve(args: argparse.Namespace) -> int:
         log_level="info",
     )
     return 0
-
-
-APP_FACTORY = "telasto.api.app:create_app"  # what each server process imports (uvicorn's --workers need a name)
 
 
 def process_environment(settings: Settings) -> dict[str, str]:
