@@ -10,17 +10,18 @@ from __future__ import annotations
 import contextlib
 import os
 import signal
-import socket
 import subprocess
 import sys
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from dataclasses import dataclass
 from pathlib import Path
 
 import httpx
 import pytest
+from faults.checks import wait_until
 from telasto.cli import main as cli_main
+from testkit.browser_tools import free_port
 
 UP_S = 180.0  # migrating and seeding a fresh schema, then two processes importing the app, on a shared machine
 
@@ -46,12 +47,6 @@ def _cmdline(pid: int) -> bytes:
         return b""
 
 
-def _free_port() -> int:
-    with socket.socket() as probe:
-        probe.bind(("127.0.0.1", 0))
-        return int(probe.getsockname()[1])
-
-
 def _healthy(base: str) -> bool:
     try:
         return httpx.get(f"{base}/api/health", timeout=2).status_code == 200
@@ -59,18 +54,9 @@ def _healthy(base: str) -> bool:
         return False
 
 
-def _wait(condition: Callable[[], bool], timeout_s: float, what: str) -> None:
-    deadline = time.monotonic() + timeout_s
-    while time.monotonic() < deadline:
-        if condition():
-            return
-        time.sleep(0.2)
-    raise AssertionError(f"{what} within {timeout_s:g} s")
-
-
 @pytest.fixture
 def served(tmp_path: Path, cli_postgres_url: str) -> Iterator[Served]:
-    port = _free_port()
+    port = free_port()
     env = {
         **os.environ,
         "TELASTO_DATABASE_URL": cli_postgres_url,
@@ -86,7 +72,7 @@ def served(tmp_path: Path, cli_postgres_url: str) -> Iterator[Served]:
         process = subprocess.Popen(command, env=env, stdout=out, stderr=subprocess.STDOUT, start_new_session=True)
     server = Served(process, f"http://127.0.0.1:{port}", log)
     try:
-        _wait(lambda: _healthy(server.base) and len(server.children()) == 2, UP_S, "two processes answering")
+        wait_until(lambda: _healthy(server.base) and len(server.children()) == 2, UP_S, "two processes answering")
         yield server
     finally:
         with contextlib.suppress(ProcessLookupError):
@@ -110,7 +96,7 @@ def test_two_processes_serve_one_port_and_one_that_dies_is_replaced(served: Serv
     assert first not in served.children() and second in served.children()
     assert len(served.children()) == 2, "the dead process is replaced"
     assert answered >= 3, "the port kept answering"
-    _wait(lambda: _healthy(served.base), 60, "the port answers")
+    wait_until(lambda: _healthy(served.base), 60, "the port answers")
 
 
 def test_ctrl_c_stops_every_process(served: Served) -> None:
