@@ -19,6 +19,7 @@ Pure (no database, no web): the API, the library import and the CLI all call :fu
 from __future__ import annotations
 
 import json
+import math
 import time
 from dataclasses import dataclass
 from typing import Any
@@ -46,6 +47,10 @@ class DocumentLimits:
 
 
 DEFAULT_LIMITS = DocumentLimits()
+# The package's own files (the seed library): the node and depth limits hold, the wall-clock budget does not.
+# Why: the budget defends a server against a user's document; on the package's files it measured only the
+# machine's load (CI, on a busy machine, once refused a seed file of the library after 2 s).
+PACKAGED_FILE_LIMITS = DocumentLimits(time_budget_s=math.inf)
 
 
 class DocumentLimitError(Exception):

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import itertools
 import time
+from types import SimpleNamespace
 
 import pytest
 import yaml
-from telasto.library.seed_files import seed_files
+from telasto import safe_docs
+from telasto.library.seed_files import load_seed_library, seed_files
 from telasto.safe_docs import DocumentLimitError, DocumentLimits, load_document, load_json, load_yaml
 
 from .hostile import BOMB, HOSTILE, LIMIT_OF, alias_bomb
@@ -75,6 +78,16 @@ def test_the_time_budget_stops_a_long_parse() -> None:
     text = "[" + ",".join(["0"] * 90_000) + "]"  # within the node limit
     with pytest.raises(DocumentLimitError, match="time_budget_s"):
         load_yaml(text, DocumentLimits(time_budget_s=0.001))
+
+
+def test_the_packages_seed_library_has_no_time_budget(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A busy machine must not refuse the package's own files (CI once saw a seed file refused after 2 s):
+    with a clock that jumps 10 s at every look, a user's document is refused and the seed library loads."""
+    clock = itertools.count(0.0, 10.0)
+    monkeypatch.setattr(safe_docs, "time", SimpleNamespace(monotonic=lambda: next(clock)))
+    with pytest.raises(DocumentLimitError, match="time_budget_s"):
+        load_yaml(seed_files()[0].read_text())
+    assert len(load_seed_library().all_specs()) == len(seed_files())
 
 
 def test_ordinary_documents_still_read_the_same() -> None:

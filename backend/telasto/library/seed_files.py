@@ -15,7 +15,7 @@ import yaml
 from telasto.library.canonical import content_hash
 from telasto.library.resolve import MissingSpecError, StoredSpec
 from telasto.library.specs import KIND_OF_TYPE, Spec, parse_spec
-from telasto.safe_docs import SAFE_LOADER, DocumentLimitError, load_yaml
+from telasto.safe_docs import PACKAGED_FILE_LIMITS, SAFE_LOADER, DocumentLimitError, load_yaml
 
 SEED_DIR = Path(__file__).resolve().parent / "seed"
 CALIBRATED_DIR = SEED_DIR / "calibrated"
@@ -31,9 +31,10 @@ def seed_files(seed_dir: Path = SEED_DIR) -> list[Path]:
 
 
 def load_spec_file(path: Path) -> Spec:
-    """Parse one YAML file holding one spec; raises ``ValueError`` naming the file."""
+    """Parse one YAML file of the package's seed library (no time budget: ``PACKAGED_FILE_LIMITS``) holding one
+    spec; raises ``ValueError`` naming the file."""
     try:
-        data: Any = load_yaml(path.read_text(encoding="utf-8"))
+        data: Any = load_yaml(path.read_text(encoding="utf-8"), PACKAGED_FILE_LIMITS)
         return parse_spec(data)
     except (yaml.YAMLError, ValueError, DocumentLimitError) as exc:
         raise ValueError(f"{path.name}: {exc}") from exc
