@@ -11,7 +11,7 @@ from fastapi import Depends, FastAPI
 
 from telasto import __version__
 from telasto.api.db_outage import install_database_outage_answers
-from telasto.api.deps import Authenticated
+from telasto.api.deps import Authenticated, engine_of
 from telasto.api.error_answers import install_error_answers
 from telasto.api.limits import install_limits
 from telasto.api.openapi_truth import refuse_unknown_query
@@ -30,6 +30,7 @@ from telasto.api.routers import (
 from telasto.api.schemas_errors import AUTHENTICATED, COMMON
 from telasto.api.security import install_security
 from telasto.api.server_timing import install_server_timing
+from telasto.auth.principal_cache import ChangeListener, PrincipalCache
 from telasto.config import Settings, get_settings
 
 # Team mode: every API router needs a principal (401 without); health and the log-in do not; the pages
@@ -88,6 +89,16 @@ def frozen_start_up_heap() -> Iterator[None]:
         gc.unfreeze()
 
 
+def _start_principal_cache(app: FastAPI, settings: Settings, stack: AsyncExitStack) -> None:
+    """On PostgreSQL, the listener that keeps the app's cache of looked-up tokens in step with every process's
+    changes (``auth/principal_cache.py``); without it (SQLite) the cache stays off and every request looks up."""
+    engine = engine_of(app, settings)  # the app's own (tests hand theirs in)
+    if engine.dialect.name == "postgresql":
+        listener = ChangeListener(engine.url.render_as_string(hide_password=False), app.state.principal_cache)
+        listener.start()
+        stack.callback(listener.stop)
+
+
 def create_app(settings: Settings | None = None) -> FastAPI:
     """Build the app. Start-up work runs in the lifespan, so importing or constructing the app is cheap."""
     settings = settings or get_settings()
@@ -98,6 +109,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
             if settings.prepare_database:
                 _prepare_database(settings)
             _start_embedded_services(app, settings, stack)
+            _start_principal_cache(app, settings, stack)
             stack.enter_context(frozen_start_up_heap())  # last: after the start-up's own imports and objects
             yield
 
@@ -105,6 +117,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         title="telasto", version=__version__, description="snowmobile track design workbench", lifespan=lifespan
     )
     app.state.settings = settings
+    app.state.principal_cache = PrincipalCache()
     strict_query = Depends(refuse_unknown_query)  # the documented routes refuse undeclared query parameters
     for router in PUBLIC_ROUTERS:
         app.include_router(router, responses=COMMON, dependencies=[] if router is pages.router else [strict_query])

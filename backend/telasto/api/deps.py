@@ -6,8 +6,9 @@ The engine is built once per app from its settings (``app.state.settings``, else
 
 Identity: in embedded mode (``Settings.auth_required`` false, bound to loopback) the principal is the local
 user, named by the ``X-Telasto-User`` header as a label (default ``local``). In team mode it comes from an API
-token (``Authorization: Bearer``) or the browser's session cookie, looked up on every request (no cache, so
-a revoked token fails at once); a token of scope ``read`` may only read (403 on writes). A request that
+token (``Authorization: Bearer``) or the browser's session cookie, looked up in the database or found in the
+process's ``PrincipalCache`` (dropped at any change of tokens, users or memberships, in any process: see
+``auth/principal_cache.py``); a token of scope ``read`` may only read (403 on writes). A request that
 arrives on a non-loopback address of an embedded server is treated as team mode too, so a mistaken
 ``--host 0.0.0.0`` never opens the workbench to the network.
 """
@@ -31,6 +32,7 @@ from starlette.requests import HTTPConnection
 from telasto.auth import service as auth_service
 from telasto.auth.access import LOCAL_USER, Principal, Scope, bind_scope, local_principal
 from telasto.auth.constants import BEARER, DEFAULT_PROJECT, SESSION_COOKIE, USER_HEADER
+from telasto.auth.principal_cache import PrincipalCache
 from telasto.config import Settings, get_settings
 from telasto.db.session import make_engine, session_factory
 
@@ -106,31 +108,73 @@ def labelled_local_principal(user_label: str | None) -> Principal:
     return local_principal((user_label or "").strip()[:200] or LOCAL_USER)
 
 
+def principal_cache_of(app: Any) -> PrincipalCache | None:
+    """The app's cache of looked-up tokens (``create_app`` makes it; its lifespan's listener turns it on)."""
+    cache = getattr(app.state, "principal_cache", None)
+    return cache if isinstance(cache, PrincipalCache) else None
+
+
 def resolve_principal(
     connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
 ) -> Principal | None:
     """The principal of a page request or websocket, or None (team mode without a live token); a token is
-    looked up in a short session of its own."""
+    looked up (unless cached) in a short session of its own."""
     if not auth_required(connection, settings):
         return labelled_local_principal(user_label)
     token = request_token(connection)
     if not token:
         return None
-    with session_factory(engine)() as own:
-        return auth_service.principal_for_token(own, token)
+    cache = principal_cache_of(connection.app)
+    found = cache.get(token, None) if cache is not None else None
+    if found is None:
+        generation = cache.generation if cache is not None else 0
+        with session_factory(engine)() as own:
+            found = auth_service.principal_and_scope(own, token, None)
+        if found is not None and cache is not None:
+            cache.put(token, None, found, generation)
+    return found[0] if found is not None else None
+
+
+async def resolve_principal_without_hop(
+    connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
+) -> Principal | None:
+    """``resolve_principal`` on the event loop when it needs no look-up (embedded mode, no token, a cached
+    token); only a look-up goes to a worker thread."""
+    if not auth_required(connection, settings):
+        return labelled_local_principal(user_label)
+    token = request_token(connection)
+    cache = principal_cache_of(connection.app)
+    found = cache.get(token, None) if cache is not None and token else None
+    if token and found is None:
+        return await anyio.to_thread.run_sync(resolve_principal, connection, settings, engine, user_label)
+    return found[0] if found is not None else None
 
 
 def principal_and_scope(
     request: Request, settings: Settings, session: Session, user_label: str | None
 ) -> tuple[Principal, Scope] | None:
     """The principal of an API request and the scope of the project it names (``?project=``), or None (team
-    mode without a live token): in team mode one query for both."""
+    mode without a live token): in team mode one query for both, kept in the app's ``PrincipalCache``."""
     project = request.query_params.get("project")
     if not auth_required(request, settings):
         principal = labelled_local_principal(user_label)
         return principal, auth_service.scope_for(session, principal, project)
     token = request_token(request)
-    return auth_service.principal_and_scope(session, token, project) if token else None
+    if not token:
+        return None
+    cache = principal_cache_of(request.app)
+    generation = cache.generation if cache is not None else 0
+    found = auth_service.principal_and_scope(session, token, project)
+    if found is not None and cache is not None:
+        cache.put(token, project, found, generation)
+    return found
+
+
+def cached_principal_and_scope(request: Request, settings: Settings) -> tuple[Principal, Scope] | None:
+    """``principal_and_scope``'s answer from the app's cache (no I/O), or None when it takes a look-up."""
+    cache = principal_cache_of(request.app)
+    token = request_token(request) if cache is not None and auth_required(request, settings) else None
+    return cache.get(token, request.query_params.get("project")) if cache is not None and token else None
 
 
 async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
@@ -155,7 +199,7 @@ async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
 RequestSession = Annotated[Session, Depends(get_request_session)]
 
 
-def get_principal(
+async def get_principal(
     request: Request,
     settings: SettingsDep,
     engine: EngineDep,
@@ -163,23 +207,35 @@ def get_principal(
     x_telasto_user: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
 ) -> Principal:
     """Who is asking; 401 in team mode without a live token. Also looks up the scope of the project the
-    request names (``?project=``, see ``get_session``) in the same query, kept on ``request.state``."""
-    found = principal_and_scope(request, settings, session, x_telasto_user)
+    request names (``?project=``, see ``get_session``) in the same query, kept on ``request.state``.
+
+    ``async``: a principal the cache knows costs no thread-pool hop; only a look-up goes to a thread."""
+    found = cached_principal_and_scope(request, settings)
     if found is None:
-        detail = "authentication: a valid API token is required (Authorization: Bearer <token>, or log in)"
-        raise HTTPException(401, detail=detail, headers={"WWW-Authenticate": "Bearer"})
+        found = await anyio.to_thread.run_sync(_looked_up, request, settings, session, x_telasto_user)
     principal, scope = found
     if principal.read_only and not is_read(request):
         detail = "token: this token has scope 'read' (read-only); writing needs a token of scope 'full'"
         raise HTTPException(403, detail=detail)
+    request.state.principal = principal
+    request.state.scope = scope
+    return principal
+
+
+def _looked_up(
+    request: Request, settings: Settings, session: Session, user_label: str | None
+) -> tuple[Principal, Scope]:
+    """The principal and scope from the database (in a worker thread); 401 without a live token."""
+    found = principal_and_scope(request, settings, session, user_label)
+    if found is None:
+        detail = "authentication: a valid API token is required (Authorization: Bearer <token>, or log in)"
+        raise HTTPException(401, detail=detail, headers={"WWW-Authenticate": "Bearer"})
     if session.get_bind().dialect.name != "postgresql":
         # SQLite: a read transaction held into the handler's first write cannot wait for the lock (the upgrade
         # fails at once with "database is locked"). PostgreSQL (read committed) has no such upgrade, and
         # keeping the connection saves a ROLLBACK, a pool checkout and a BEGIN per request.
         session.rollback()
-    request.state.principal = principal
-    request.state.scope = scope
-    return principal
+    return found
 
 
 def is_read(request: Request) -> bool:

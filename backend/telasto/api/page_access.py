@@ -14,7 +14,7 @@ from sqlalchemy import Engine
 from sqlalchemy.exc import SQLAlchemyError
 from starlette.requests import HTTPConnection
 
-from telasto.api.deps import EngineDep, SettingsDep, resolve_principal
+from telasto.api.deps import EngineDep, SettingsDep, resolve_principal, resolve_principal_without_hop
 from telasto.auth import service as auth_service
 from telasto.auth.access import Principal, bind_scope
 from telasto.auth.constants import USER_HEADER
@@ -23,14 +23,14 @@ from telasto.db.session import session_factory
 Kind = Literal["job", "study", "assembly", "ensemble"]
 
 
-def page_principal(
+async def page_principal(
     request: Request,
     settings: SettingsDep,
     engine: EngineDep,
     user_label: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
 ) -> Principal:
     """The principal of a page request; without one (team mode) a redirect to the log-in page."""
-    principal = resolve_principal(request, settings, engine, user_label)
+    principal = await resolve_principal_without_hop(request, settings, engine, user_label)
     if principal is None:
         target = quote(request.url.path, safe="/")
         raise HTTPException(303, detail="log in first", headers={"Location": f"/login?next={target}"})

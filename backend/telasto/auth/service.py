@@ -1,6 +1,8 @@
 """Users, API tokens, projects and members in the database; every function that changes something commits.
 
-Token look-ups read the database on every request (no cache), so a revoked token is refused at once.
+A token's look-up may be kept by an API process (``principal_cache``): every change here is announced in its
+own transaction and drops the kept principals at its commit, in every process, so a revoked token is refused
+at once.
 A project a user may not read is reported as missing (404), never as forbidden: its name does not leak.
 """
 
@@ -16,6 +18,7 @@ from sqlalchemy.exc import IntegrityError
 from sqlalchemy.orm import Session
 
 from telasto.auth import audit
+from telasto.auth import principal_cache as _announces_changes  # noqa: F401  (registers the ORM events)
 from telasto.auth.access import MANAGE, READ, ROLES, Principal, Scope, allowed
 from telasto.auth.constants import BUILTIN_PROJECT, BUILTIN_PROJECT_ID, DEFAULT_PROJECT, DEFAULT_PROJECT_ID
 from telasto.auth.credentials import hash_password, new_token, token_hash, verify_password

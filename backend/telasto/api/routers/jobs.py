@@ -30,6 +30,7 @@ from telasto.api.deps import (
     SettingsDep,
     SubmissionRate,
     get_app_settings,
+    principal_cache_of,
     request_token,
 )
 from telasto.api.live_events import LiveEvents
@@ -38,6 +39,7 @@ from telasto.api.schemas_errors import ITEM, SUBMIT, errors
 from telasto.api.schemas_jobs import JobCreate, JobList, JobPublic, JobState
 from telasto.auth import service as auth_service
 from telasto.auth.access import Scope, bind_scope, scope_of
+from telasto.auth.principal_cache import PrincipalCache
 from telasto.db.session import database_unavailable, session_factory
 from telasto.jobs_glue import library_resolver
 
@@ -171,10 +173,19 @@ class StreamAccess:
     scope: Scope
     token: str | None = None
     checked_at: float = -math.inf
+    cache: PrincipalCache | None = None  # the app's: a recheck it can answer needs no database read
 
     def due(self) -> bool:
-        """The token is to be looked up again (a database read) before the next answer."""
-        return self.token is not None and time.monotonic() - self.checked_at >= ACCESS_RECHECK_S
+        """The token is to be looked up again (a database read) before the next answer; a recheck that
+        the app's cache answers (a token no process changed since it was looked up) is made here."""
+        if self.token is None or time.monotonic() - self.checked_at < ACCESS_RECHECK_S:
+            return False
+        found = self.cache.get(self.token, None) if self.cache is not None else None
+        if found is None:
+            return True
+        self.scope = replace(self.scope, principal=found[0])
+        self.checked_at = time.monotonic()
+        return False
 
     def bind(self, session: Session) -> None:
         now = time.monotonic()
@@ -352,7 +363,8 @@ def job_events(
     # SSE streams open short sessions (one per poll) on the app's engine, not one for the whole stream; the
     # engine comes through the dependency so that overrides (tests, plugins) reach the stream too.
     token = request_token(request) if principal.user_id is not None else None
-    access = StreamAccess(scope_of(session), token, checked_at=time.monotonic())  # get_principal just looked
+    checked_at = time.monotonic()  # get_principal just looked
+    access = StreamAccess(scope_of(session), token, checked_at, principal_cache_of(request.app))
     # Give the request's connection back now: a stream lasts minutes, and twenty of them must not hold the
     # pool (nor a connection a database restart kills under the open response).
     session.rollback()
