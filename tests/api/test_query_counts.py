@@ -4,6 +4,7 @@ held was gone when the answer read ``row.item``). Counted on both backends, in e
 
 from __future__ import annotations
 
+import gc
 from collections.abc import Iterator
 from contextlib import contextmanager
 
@@ -43,3 +44,21 @@ def test_a_revision_and_the_revisions_read_their_item_once(seeded_client: TestCl
             assert seeded_client.get(path).status_code == 200
         assert len(seen) == 2, (path, seen)  # the item, then its revision(s)
         assert sum("FROM design_items" in s for s in seen) == 1, seen
+
+
+def test_a_request_makes_no_session_class(seeded_client: TestClient) -> None:
+    """Each sessionmaker is a new Session subclass (SQLAlchemy builds its event dispatch again, ~5 % of a read's
+    CPU, and only a full collection frees it): the per-request paths open plain sessions (``open_session``)."""
+    from sqlalchemy.orm import Session
+
+    seeded_client.get("/api/assemblies").raise_for_status()  # imports and first-use caches
+    gc.disable()  # a collection in between would hide classes made and dropped
+    try:
+        before = len(Session.__subclasses__())
+        for _ in range(5):
+            seeded_client.get("/api/assemblies").raise_for_status()
+            seeded_client.get("/api/jobs").raise_for_status()
+        made = len(Session.__subclasses__()) - before
+    finally:
+        gc.enable()
+    assert made == 0

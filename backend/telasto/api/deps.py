@@ -34,7 +34,7 @@ from telasto.auth.access import LOCAL_USER, Principal, Scope, bind_scope, local_
 from telasto.auth.constants import BEARER, DEFAULT_PROJECT, SESSION_COOKIE, USER_HEADER
 from telasto.auth.principal_cache import PrincipalCache
 from telasto.config import Settings, get_settings
-from telasto.db.session import make_engine, session_factory
+from telasto.db.session import make_engine, open_session
 
 # The API's PostgreSQL pool: a request holds up to three short sessions and anyio runs 40 sync handlers at
 # once; SQLAlchemy's default (5 kept, 10 more opened and closed again) made the server open a new PostgreSQL
@@ -128,7 +128,7 @@ def resolve_principal(
     found = cache.get(token, None) if cache is not None else None
     if found is None:
         generation = cache.generation if cache is not None else 0
-        with session_factory(engine)() as own:
+        with open_session(engine) as own:
             found = auth_service.principal_and_scope(own, token, None)
         if found is not None and cache is not None:
             cache.put(token, None, found, generation)
@@ -185,7 +185,7 @@ async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
     close, which hands the connection back with a ROLLBACK (a round trip), goes to a worker thread. Why: a sync
     generator dependency costs two thread-pool hops (enter and exit), and under load each hop waits for a
     thread and then for the GIL, milliseconds per request."""
-    session = session_factory(engine)()
+    session = open_session(engine)
     try:
         yield session
     finally:

@@ -18,7 +18,7 @@ from telasto.api.deps import EngineDep, SettingsDep, resolve_principal, resolve_
 from telasto.auth import service as auth_service
 from telasto.auth.access import Principal, bind_scope
 from telasto.auth.constants import USER_HEADER
-from telasto.db.session import session_factory
+from telasto.db.session import open_session
 
 Kind = Literal["job", "study", "assembly", "ensemble"]
 
@@ -52,7 +52,7 @@ def can_see(engine: Engine, principal: Principal, kind: Kind, key: str, project:
     from telasto.uncertainty import queued
 
     try:
-        with session_factory(engine)() as session:
+        with open_session(engine) as session:
             bind_scope(session, auth_service.scope_for(session, principal, project))
             if kind == "job":
                 jobs.get(session, int(key))

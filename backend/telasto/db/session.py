@@ -110,6 +110,15 @@ def session_factory(engine: Engine) -> sessionmaker[Session]:
     return sessionmaker(bind=engine, expire_on_commit=False)
 
 
+def open_session(engine: Engine) -> Session:
+    """A session as ``session_factory(engine)()`` makes one, for the paths that make one per request.
+
+    Why not through a new sessionmaker: each sessionmaker is a new Session subclass, for which SQLAlchemy
+    builds the event dispatch again (~5 % of the API's CPU per read when made per request, py-spy), and a
+    class is garbage that only a full collection frees."""
+    return Session(bind=engine, expire_on_commit=False)
+
+
 def alembic_config(url: str) -> Config:
     """A programmatic Alembic config pointing at the packaged migrations (no alembic.ini needed)."""
     config = Config()

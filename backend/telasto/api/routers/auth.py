@@ -24,6 +24,7 @@ from telasto.api.deps import (
     SettingsDep,
     auth_required,
 )
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.routers.pages import render_page
 from telasto.api.schemas_auth import (
     AuditEventPublic,
@@ -43,8 +44,8 @@ from telasto.db.models_auth import ApiToken, Project
 from telasto.db.session import session_factory
 from telasto.errors import DomainError
 
-router = APIRouter(tags=["auth"])
-public_router = APIRouter(tags=["auth"])  # reachable without a log-in
+router = APIRouter(tags=["auth"], route_class=OneHopRoute)
+public_router = APIRouter(tags=["auth"], route_class=OneHopRoute)  # reachable without a log-in
 
 SESSION_MAX_AGE_S = 7 * 24 * 3600
 TokenId = Annotated[int, Path(ge=1, le=2**31 - 1)]

@@ -11,6 +11,7 @@ from fastapi import APIRouter
 from fastapi.encoders import jsonable_encoder
 
 from telasto.api.deps import CurrentUser, SessionDep, SettingsDep, SubmissionRate
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.routers.studies import QueueDep
 from telasto.api.schemas_common import IdPath
 from telasto.api.schemas_ensembles import EnsembleCreate, EnsemblePublic
@@ -19,7 +20,7 @@ from telasto.studies.queries import get_study
 from telasto.uncertainty import queued
 from telasto.uncertainty import study as study_robust
 
-router = APIRouter(tags=["ensembles"])
+router = APIRouter(tags=["ensembles"], route_class=OneHopRoute)
 
 
 def _public(report: dict[str, Any]) -> EnsemblePublic:

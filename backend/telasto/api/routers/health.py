@@ -9,11 +9,12 @@ from sqlalchemy import text
 
 from telasto import __version__
 from telasto.api.deps import EngineDep
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_errors import ErrorBody
 from telasto.api.schemas_library import HealthPublic
 from telasto.errors import DomainError
 
-router = APIRouter(tags=["health"])
+router = APIRouter(tags=["health"], route_class=OneHopRoute)
 UNAVAILABLE: dict[int | str, dict[str, Any]] = {503: {"model": ErrorBody, "description": "the database is down"}}
 
 

@@ -34,6 +34,7 @@ from telasto.api.deps import (
     request_token,
 )
 from telasto.api.live_events import LiveEvents
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_common import MAX_DB_INT, IdPath, OffsetQuery
 from telasto.api.schemas_errors import ITEM, SUBMIT, errors
 from telasto.api.schemas_jobs import JobCreate, JobList, JobPublic, JobState
@@ -43,7 +44,7 @@ from telasto.auth.principal_cache import PrincipalCache
 from telasto.db.session import database_unavailable, session_factory
 from telasto.jobs_glue import library_resolver
 
-router = APIRouter(prefix="/api/jobs", tags=["jobs"])
+router = APIRouter(prefix="/api/jobs", tags=["jobs"], route_class=OneHopRoute)
 
 POLL_INTERVAL_S = 0.2
 KEEPALIVE_S = 15.0

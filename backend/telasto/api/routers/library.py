@@ -15,6 +15,7 @@ from fastapi.concurrency import run_in_threadpool
 
 from telasto.api.deps import CurrentUser, SessionDep, SettingsDep
 from telasto.api.documents import read_document
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_common import MAX_DB_INT, OffsetQuery, RevisionPath, RevisionQuery
 from telasto.api.schemas_errors import ITEM, WRITE
 from telasto.api.schemas_library import (
@@ -55,7 +56,7 @@ def public(row: DesignRevision) -> SpecPublic:
 
 def design_router(kind: str) -> APIRouter:
     """CRUD, revisions, diff and export of one kind under ``/api/{kind}``."""
-    router = APIRouter(prefix=f"/api/{kind}", tags=[kind])
+    router = APIRouter(prefix=f"/api/{kind}", tags=[kind], route_class=OneHopRoute)
     _add_collection_routes(router, kind)
     _add_item_routes(router, kind)
     _add_revision_routes(router, kind)
@@ -176,7 +177,7 @@ def assemblies_router() -> APIRouter:
 
 
 def templates_router() -> APIRouter:
-    router = APIRouter()
+    router = APIRouter(route_class=OneHopRoute)
     router.include_router(design_router("templates"))
     add_import_route(router)
     return router

@@ -28,11 +28,12 @@ from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse, Resp
 
 from telasto import __version__
 from telasto.api.deps import EngineDep, engine_of, request_token
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.page_access import PageLogin, PagePrincipal, can_see, connection_principal
 from telasto.auth.constants import USER_HEADER
 from telasto.config import get_settings, static_dir
 
-router = APIRouter(include_in_schema=False)
+router = APIRouter(include_in_schema=False, route_class=OneHopRoute)
 
 API_DIR = Path(__file__).resolve().parents[1]
 STATIC_DIR = static_dir()  # the browser app's source, frontend/static (see setup.py)
@@ -83,7 +84,7 @@ def render_page(page: str, **values: str) -> str:
 
 
 # Pages need a log-in in team mode (a redirect to /login); the static assets do not (the log-in page uses them).
-pages = APIRouter(dependencies=[PageLogin])
+pages = APIRouter(dependencies=[PageLogin], route_class=OneHopRoute)
 
 
 @pages.get("/", response_class=HTMLResponse)

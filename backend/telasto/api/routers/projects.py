@@ -10,13 +10,14 @@ from typing import Annotated
 from fastapi import APIRouter, Path, Response
 
 from telasto.api.deps import PrincipalDep, SessionDep
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_auth import MemberPublic, MemberUpdate, ProjectCreate, ProjectList, ProjectPublic
 from telasto.api.schemas_errors import ITEM, WRITE, errors
 from telasto.auth import service
 from telasto.auth.access import Principal
 from telasto.db.models_auth import Project
 
-router = APIRouter(prefix="/api/projects", tags=["projects"])
+router = APIRouter(prefix="/api/projects", tags=["projects"], route_class=OneHopRoute)
 
 ProjectName = Annotated[str, Path(min_length=1, max_length=120)]
 UserName = Annotated[str, Path(min_length=1, max_length=64)]

@@ -19,6 +19,7 @@ from telasto_jobs.interface import JobQueue, make_queue
 
 from telasto.api.deps import CurrentUser, SessionDep, SettingsDep, SubmissionRate
 from telasto.api.documents import read_document
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_common import IdPath, OffsetQuery, RevisionQuery
 from telasto.api.schemas_errors import BODY, ITEM, SUBMIT, WRITE, errors
 from telasto.api.schemas_studies import (
@@ -40,7 +41,7 @@ from telasto.studies import measurement_service as measurements
 from telasto.studies.compare import to_csv
 from telasto.studies.spec_text import SpecTextError, parse_model
 
-router = APIRouter(tags=["studies"])
+router = APIRouter(tags=["studies"], route_class=OneHopRoute)
 # ``{study_id:int}``: only digits route here, so ``/api/studies/check`` answers 405 to a GET (not a 422 for "check")
 
 SignificanceK = Annotated[float, Query(gt=0, le=10, description="significant when |change| > k * sigma")]

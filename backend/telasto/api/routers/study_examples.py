@@ -15,11 +15,12 @@ from fastapi import APIRouter, Depends
 from fastapi.responses import Response
 
 from telasto import config
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_errors import ITEM
 from telasto.errors import DomainError
 from telasto.safe_docs import DocumentLimitError, load_yaml
 
-router = APIRouter(tags=["studies"])
+router = APIRouter(tags=["studies"], route_class=OneHopRoute)
 
 SUFFIXES = {".yaml": "application/yaml", ".yml": "application/yaml", ".json": "application/json"}
 MAX_EXAMPLE_BYTES = 1_000_000

@@ -10,6 +10,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Body
 
+from telasto.api.one_hop import OneHopRoute
 from telasto.api.schemas_errors import BODY, ITEM, errors
 from telasto.errors import DomainError, problem
 from telasto.terra.adams_files import import_adams_file
@@ -19,7 +20,7 @@ from telasto.terra.soil import TerraInputError
 from telasto.terra.soils import get_soil, load_library
 from telasto.terra.teim_orbit import TeimOrbitError
 
-router = APIRouter(prefix="/api/terra", tags=["terra"])
+router = APIRouter(prefix="/api/terra", tags=["terra"], route_class=OneHopRoute)
 
 _MAX_IMPORT_CHARS = 2_000_000  # Adams soil and road files are small; refuse anything that is clearly not one
 
