@@ -2,6 +2,11 @@
 
 from __future__ import annotations
 
+import threading
+import time
+from concurrent.futures import ThreadPoolExecutor
+from typing import Any
+
 import pytest
 from sqlalchemy.orm import Session, sessionmaker
 from telasto.api.live_events import LiveEvents
@@ -217,3 +222,31 @@ def test_a_poll_the_window_answers_takes_no_thread(
 
     assert asyncio.run(jobs_router._poll(live, sessions, DueAccess(SYSTEM_SCOPE), job_id, 0, False))[0] == expected
     assert hops == ["_fetch_events"]
+
+
+def test_streams_asking_for_the_same_batch_at_once_make_one_read(
+    sessions: sessionmaker[Session], queue: JobQueue, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Twenty pages opening together all ask for the run's history from seq 0 at the same moment: the first
+    reads it, the others wait for its window instead of reading the same rows beside it."""
+    job_id = finished_job(sessions, queue)
+    live = LiveEvents(max_age_s=60.0, clock=Clock())
+    real = interface.stream_batch
+    together = threading.Barrier(4)
+
+    def slow_read(*args: Any, **kwargs: Any) -> Any:
+        time.sleep(0.3)  # long enough for the other three to arrive while it runs
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(interface, "stream_batch", slow_read)
+
+    def stream() -> list[int]:
+        with sessions() as session:
+            bind_scope(session, Scope(Principal(name="admin", everywhere=True), None, "default", False))
+            together.wait()
+            return [frame["seq"] for frame in live.batch(session, job_id, 0)[2]]
+
+    with ThreadPoolExecutor(4) as pool:
+        answers = list(pool.map(lambda _: stream(), range(4)))
+    assert live.reads == 1
+    assert answers[0] and all(answer == answers[0] for answer in answers)

@@ -6,7 +6,8 @@ job's state, its last seq, its project and the events after the seq that poll st
 Only a read that reached the newest event is kept as the job's window. A stream asking for events after a seq
 inside that window, less than ``max_age_s`` after it was read, is answered from it. A full catch-up batch (a
 late client reading the history) is kept ``CATCH_UP_AGE_S`` for streams asking after the same seq; any other
-read goes to the database. A stream that shows only the newest pose (``?poses=latest``, the run page) reads
+read goes to the database, once for all the streams asking for the same batch at the same moment (the
+others wait for it). A stream that shows only the newest pose (``?poses=latest``, the run page) reads
 a catch-up without the data of the pose events it would drop; such a thinned read answers only such streams.
 Access stays per stream: the caller's session scope must be able to read the job's project.
 """
@@ -32,6 +33,9 @@ BATCH_EVENTS = 500
 # the same batches: a full batch (events that never change) is kept this long for the others, at most this many.
 CATCH_UP_AGE_S = 5.0
 CATCH_UP_BATCHES = 32
+# Twenty streams opening at once asked for the same batch together: up to STREAM_THREADS of them read it from
+# the database side by side before the first had kept it. Now one reads, the others wait this long at most.
+SAME_READ_WAIT_S = 5.0
 
 
 def sse_frame(seq: int, kind: str, data: dict[str, Any]) -> dict[str, Any]:
@@ -70,6 +74,7 @@ class LiveEvents:
         self.reads = 0  # database reads made (the benchmark and the tests look at it)
         self._windows: dict[int, Window] = {}
         self._catch_up: dict[tuple[int, int, bool], Window] = {}  # full batches by (job, after, latest poses)
+        self._reading: dict[tuple[int, int, bool], threading.Event] = {}  # reads under way, by the same key
         self._lock = threading.Lock()
 
     def batch(
@@ -79,10 +84,28 @@ class LiveEvents:
 
         ``latest_poses``: the stream shows only the newest pose (``?poses=latest``); a catch-up read then
         skips the data of the batch's other pose events (the newest events' window is shared as it is)."""
-        answer = self.cached(scope_of(session), job_id, seq, latest_poses)
+        scope = scope_of(session)
+        answer = self.cached(scope, job_id, seq, latest_poses)
         if answer is not None:
             return answer
-        window = self._read(session, job_id, seq, self.clock(), latest_poses)
+        key = (job_id, seq, latest_poses)
+        with self._lock:
+            reading = self._reading.get(key)
+            mine = reading is None
+            if reading is None:
+                reading = self._reading[key] = threading.Event()
+        if not mine:  # the same read is under way for another stream: wait for it, then share its window
+            reading.wait(SAME_READ_WAIT_S)
+            answer = self.cached(scope, job_id, seq, latest_poses)
+            if answer is not None:
+                return answer
+        try:
+            window = self._read(session, job_id, seq, self.clock(), latest_poses)
+        finally:
+            if mine:
+                with self._lock:
+                    del self._reading[key]
+                reading.set()
         return window.state, window.last_seq, [frame for frame in window.frames if frame["seq"] > seq]
 
     def cached(
