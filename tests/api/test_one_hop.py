@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import asyncio
 from collections.abc import Callable
+from pathlib import Path
 from typing import Any
 
 import anyio.to_thread
@@ -13,7 +14,9 @@ from fastapi import APIRouter, FastAPI, HTTPException
 from fastapi.routing import APIRoute
 from fastapi.testclient import TestClient
 from pydantic import BaseModel, field_validator
+from telasto.api.app import create_app
 from telasto.api.one_hop import OneHopRoute
+from telasto.config import Settings
 
 ON_THE_LOOP: list[bool] = []  # where each validation of an Answer ran
 
@@ -99,3 +102,23 @@ def test_the_route_is_declared_and_refuses_as_a_plain_one() -> None:
     with pytest.raises(Exception, match="validation error") as plain_error:
         plain.get("/broken")
     assert type(one_hop_error.value) is type(plain_error.value)
+
+
+def _api_routes(routes: list[Any]) -> list[APIRoute]:
+    """The app's API routes, through the routers it includes (FastAPI keeps an included router as one entry)."""
+    found: list[APIRoute] = []
+    for route in routes:
+        included = getattr(route, "original_router", None)
+        if included is not None:
+            found += _api_routes(included.routes)
+        elif isinstance(route, APIRoute):
+            found.append(route)
+    return found
+
+
+def test_every_route_of_the_app_answers_in_one_hop(tmp_path: Path) -> None:
+    """A router made without ``route_class=OneHopRoute`` would quietly take two hops per read again."""
+    app = create_app(Settings(storage_dir=tmp_path, embedded_worker=False, viewer_enabled=False))
+    routes = _api_routes(app.routes)
+    assert len(routes) > 50
+    assert [route.path for route in routes if not isinstance(route, OneHopRoute)] == []
