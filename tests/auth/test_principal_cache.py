@@ -67,6 +67,28 @@ def test_a_look_up_that_began_before_a_drop_is_not_kept() -> None:
     assert cache.get("secret", None) is None, "a listener gone turns the cache off and drops it"
 
 
+def test_through_looks_up_once_and_keeps_nothing_a_drop_overtook() -> None:
+    cache = PrincipalCache()
+    cache.set_live(True)
+    calls: list[str] = []
+
+    def look_up() -> tuple[Principal, Scope]:
+        calls.append("query")
+        return _found("mia")
+
+    assert cache.through("secret", None, look_up) == _found("mia")
+    assert cache.through("secret", None, look_up) == _found("mia")
+    assert calls == ["query"], "the second answer came from the cache"
+
+    def overtaken() -> tuple[Principal, Scope]:
+        cache.drop()  # a change commits while this look-up runs
+        return _found("ada")
+
+    assert cache.through("other", None, overtaken) == _found("ada"), "the caller still gets its answer"
+    assert cache.get("other", None) is None, "but it is not kept past the drop"
+    assert cache.through("gone", None, lambda: None) is None and cache.get("gone", None) is None
+
+
 class TokenLookUps:
     """Counts the statements that read ``api_tokens`` on an engine."""
 

@@ -4,10 +4,12 @@ embedded mode without a log-in, and a non-loopback address that never gets the e
 from __future__ import annotations
 
 from pathlib import Path
+from typing import Any
 
 import pytest
 from fastapi.testclient import TestClient
 from sqlalchemy import Engine, select
+from sqlalchemy.orm import Session
 from telasto.auth import service
 from telasto.auth.constants import SESSION_COOKIE
 from telasto.cli import main as cli_main
@@ -156,8 +158,13 @@ def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, monkeyp
     now = [1000.0]
     monkeypatch.setattr(jobs_router.time, "monotonic", lambda: now[0])
     looked: list[str] = []
-    real = service.principal_for_token
-    monkeypatch.setattr(service, "principal_for_token", lambda s, t: looked.append(t) or real(s, t))
+    real = service.principal_and_scope
+
+    def counted(session: Session, secret: str, project: str | None) -> Any:
+        looked.append(secret)
+        return real(session, secret, project)
+
+    monkeypatch.setattr(service, "principal_and_scope", counted)
     with world.session() as session:
         token, secret = service.create_token(session, "mia", "stream")
     access = jobs_router.StreamAccess(SYSTEM_SCOPE, secret, checked_at=now[0])
@@ -173,3 +180,34 @@ def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, monkeyp
         now[0] += jobs_router.ACCESS_RECHECK_S
         with pytest.raises(JobNotFoundError):
             access.bind(session)
+
+
+def test_streams_of_one_token_share_their_recheck_through_the_apps_cache(
+    world: World, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    """Twenty streams of one user re-check their token through the app's cache: one look-up, not one each."""
+    from telasto.api.routers import jobs as jobs_router
+    from telasto.auth.access import SYSTEM_SCOPE, scope_of
+    from telasto.auth.principal_cache import PrincipalCache
+
+    now = [1000.0]
+    monkeypatch.setattr(jobs_router.time, "monotonic", lambda: now[0])
+    looked: list[str] = []
+    real = service.principal_and_scope
+
+    def counted(session: Session, secret: str, project: str | None) -> Any:
+        looked.append(secret)
+        return real(session, secret, project)
+
+    monkeypatch.setattr(service, "principal_and_scope", counted)
+    cache = PrincipalCache()
+    cache.set_live(True)  # as the app's listener does while it listens
+    with world.session() as session:
+        _token, secret = service.create_token(session, "mia", "streams")
+    streams = [jobs_router.StreamAccess(SYSTEM_SCOPE, secret, checked_at=now[0], cache=cache) for _ in range(20)]
+    now[0] += jobs_router.ACCESS_RECHECK_S
+    with world.session() as session:
+        for access in streams:
+            access.bind(session)
+            assert scope_of(session).principal.name == "mia"
+    assert looked == [secret]

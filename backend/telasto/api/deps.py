@@ -20,7 +20,7 @@ import math
 import threading
 import time
 from collections import deque
-from collections.abc import AsyncIterator
+from collections.abc import AsyncIterator, Callable
 from typing import Annotated, Any
 
 import anyio
@@ -30,9 +30,9 @@ from sqlalchemy.orm import Session
 from starlette.requests import HTTPConnection
 
 from telasto.auth import service as auth_service
-from telasto.auth.access import LOCAL_USER, Principal, Scope, bind_scope, local_principal
+from telasto.auth.access import LOCAL_USER, Principal, bind_scope, local_principal
 from telasto.auth.constants import BEARER, DEFAULT_PROJECT, SESSION_COOKIE, USER_HEADER
-from telasto.auth.principal_cache import PrincipalCache
+from telasto.auth.principal_cache import Found, PrincipalCache
 from telasto.config import Settings, get_settings
 from telasto.db.session import make_engine, open_session
 
@@ -114,6 +114,24 @@ def principal_cache_of(app: Any) -> PrincipalCache | None:
     return cache if isinstance(cache, PrincipalCache) else None
 
 
+def through_cache(
+    connection: HTTPConnection, token: str, project: str | None, look_up: Callable[[], Found | None]
+) -> Found | None:
+    """The app's kept answer for (token, project), else ``look_up()``'s (kept for the next request)."""
+    cache = principal_cache_of(connection.app)
+    return cache.through(token, project, look_up) if cache is not None else look_up()
+
+
+def kept_answer(connection: HTTPConnection, settings: Settings, project: str | None) -> Found | None:
+    """The cache's answer for the request's token and ``project`` (no I/O), or None: no token, embedded
+    mode, or a token the cache does not know (a look-up is needed)."""
+    cache = principal_cache_of(connection.app)
+    if cache is None or not auth_required(connection, settings):
+        return None
+    token = request_token(connection)
+    return cache.get(token, project) if token else None
+
+
 def resolve_principal(
     connection: HTTPConnection, settings: Settings, engine: Engine, user_label: str | None = None
 ) -> Principal | None:
@@ -124,14 +142,12 @@ def resolve_principal(
     token = request_token(connection)
     if not token:
         return None
-    cache = principal_cache_of(connection.app)
-    found = cache.get(token, None) if cache is not None else None
-    if found is None:
-        generation = cache.generation if cache is not None else 0
+
+    def look_up() -> Found | None:
         with open_session(engine) as own:
-            found = auth_service.principal_and_scope(own, token, None)
-        if found is not None and cache is not None:
-            cache.put(token, None, found, generation)
+            return auth_service.principal_and_scope(own, token, None)
+
+    found = through_cache(connection, token, None, look_up)
     return found[0] if found is not None else None
 
 
@@ -140,19 +156,15 @@ async def resolve_principal_without_hop(
 ) -> Principal | None:
     """``resolve_principal`` on the event loop when it needs no look-up (embedded mode, no token, a cached
     token); only a look-up goes to a worker thread."""
-    if not auth_required(connection, settings):
-        return labelled_local_principal(user_label)
-    token = request_token(connection)
-    cache = principal_cache_of(connection.app)
-    found = cache.get(token, None) if cache is not None and token else None
-    if token and found is None:
+    if auth_required(connection, settings) and request_token(connection):
+        found = kept_answer(connection, settings, None)
+        if found is not None:
+            return found[0]
         return await anyio.to_thread.run_sync(resolve_principal, connection, settings, engine, user_label)
-    return found[0] if found is not None else None
+    return resolve_principal(connection, settings, engine, user_label)  # no look-up: no I/O
 
 
-def principal_and_scope(
-    request: Request, settings: Settings, session: Session, user_label: str | None
-) -> tuple[Principal, Scope] | None:
+def principal_and_scope(request: Request, settings: Settings, session: Session, user_label: str | None) -> Found | None:
     """The principal of an API request and the scope of the project it names (``?project=``), or None (team
     mode without a live token): in team mode one query for both, kept in the app's ``PrincipalCache``."""
     project = request.query_params.get("project")
@@ -162,19 +174,7 @@ def principal_and_scope(
     token = request_token(request)
     if not token:
         return None
-    cache = principal_cache_of(request.app)
-    generation = cache.generation if cache is not None else 0
-    found = auth_service.principal_and_scope(session, token, project)
-    if found is not None and cache is not None:
-        cache.put(token, project, found, generation)
-    return found
-
-
-def cached_principal_and_scope(request: Request, settings: Settings) -> tuple[Principal, Scope] | None:
-    """``principal_and_scope``'s answer from the app's cache (no I/O), or None when it takes a look-up."""
-    cache = principal_cache_of(request.app)
-    token = request_token(request) if cache is not None and auth_required(request, settings) else None
-    return cache.get(token, request.query_params.get("project")) if cache is not None and token else None
+    return through_cache(request, token, project, lambda: auth_service.principal_and_scope(session, token, project))
 
 
 async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
@@ -210,7 +210,7 @@ async def get_principal(
     request names (``?project=``, see ``get_session``) in the same query, kept on ``request.state``.
 
     ``async``: a principal the cache knows costs no thread-pool hop; only a look-up goes to a thread."""
-    found = cached_principal_and_scope(request, settings)
+    found = kept_answer(request, settings, request.query_params.get("project"))
     if found is None:
         found = await anyio.to_thread.run_sync(_looked_up, request, settings, session, x_telasto_user)
     principal, scope = found
@@ -222,9 +222,7 @@ async def get_principal(
     return principal
 
 
-def _looked_up(
-    request: Request, settings: Settings, session: Session, user_label: str | None
-) -> tuple[Principal, Scope]:
+def _looked_up(request: Request, settings: Settings, session: Session, user_label: str | None) -> Found:
     """The principal and scope from the database (in a worker thread); 401 without a live token."""
     found = principal_and_scope(request, settings, session, user_label)
     if found is None:

@@ -78,6 +78,18 @@ class PrincipalCache:
                 self._entries.clear()
             self._entries[(token_hash(token), project)] = (self.clock(), found)
 
+    def through(self, token: str, project: str | None, look_up: Callable[[], Found | None]) -> Found | None:
+        """The kept answer for (token, project), else ``look_up()``'s, kept when it found one (unless a drop
+        came while it ran: the generation is read before the look-up begins)."""
+        found = self.get(token, project)
+        if found is not None:
+            return found
+        generation = self.generation
+        found = look_up()
+        if found is not None:
+            self.put(token, project, found, generation)
+        return found
+
     def drop(self) -> None:
         with self._lock:
             self.generation += 1

@@ -40,7 +40,7 @@ from telasto.api.schemas_errors import ITEM, SUBMIT, errors
 from telasto.api.schemas_jobs import JobCreate, JobList, JobPublic, JobState
 from telasto.auth import service as auth_service
 from telasto.auth.access import Scope, bind_scope, scope_of
-from telasto.auth.principal_cache import PrincipalCache
+from telasto.auth.principal_cache import Found, PrincipalCache
 from telasto.db.session import database_unavailable, session_factory
 from telasto.jobs_glue import library_resolver
 
@@ -191,10 +191,16 @@ class StreamAccess:
     def bind(self, session: Session) -> None:
         now = time.monotonic()
         if self.token is not None and self.due():
-            principal = auth_service.principal_for_token(session, self.token)
-            if principal is None:
+            token = self.token
+
+            def look_up() -> Found | None:
+                return auth_service.principal_and_scope(session, token, None)
+
+            # Kept in the app's cache: twenty streams of one user then make one look-up, not twenty.
+            found = self.cache.through(token, None, look_up) if self.cache is not None else look_up()
+            if found is None:
                 raise JobNotFoundError("the stream's token was revoked")
-            self.scope = replace(self.scope, principal=principal)
+            self.scope = replace(self.scope, principal=found[0])
             self.checked_at = now
         bind_scope(session, self.scope)
 
