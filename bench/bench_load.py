@@ -12,6 +12,8 @@ before/after comparison shares the machine's load. Prints p50/p99 per route and 
 ``--processes N`` (``--baseline-processes N``) runs that code's API as N uvicorn processes on its port, as
 ``telasto serve --processes N`` does; ``--reads-csv FILE`` writes every read, to see when the slow ones came;
 ``--ramp-s S`` starts the users and their streams at seeded moments within S s (default 0: all at once).
+Each read's latency is also split into the users' client's own stall and the wait on the server
+(``load_waits.py``): with every user starting at once, the client is a large part of the latency.
 
     PYTHONPATH=tests python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
 
@@ -40,6 +42,7 @@ from typing import Any, NamedTuple
 import httpx
 from faults.servers import PrivatePostgres, PrivateRedis
 from jobs.topology import Topology
+from load_waits import ReadTrace
 from telasto.db.session import upgrade_database
 
 REPO = Path(__file__).resolve().parents[1]
@@ -78,6 +81,7 @@ class Read(NamedTuple):
     latency_s: float
     route: str
     app_s: float | None  # the app's own time (Server-Timing), None without the header
+    wait_s: float | None = None  # the wait on the server (load_waits.py), None when no answer was read
 
 
 class Recorder:
@@ -116,8 +120,9 @@ async def browse(
         for label, path in rng.choice(page_visits(rng.choice(job_ids))):
             started = time.monotonic()
             server = None
+            trace = ReadTrace()
             try:
-                answer = await client.get(path)
+                answer = await client.get(path, extensions={"trace": trace})
                 ok = answer.status_code == 200
                 if (server := server_time_s(answer)) is not None:
                     rec.server_s.append(server)
@@ -127,7 +132,8 @@ async def browse(
                 ok = False
                 rec.failures[f"{label}: {type(exc).__name__}"] += 1
             rec.latencies[label].append(time.monotonic() - started)
-            rec.timed_reads.append(Read(started - rec.opened, time.monotonic() - started, label, server))
+            read = Read(started - rec.opened, time.monotonic() - started, label, server, trace.server_wait_s())
+            rec.timed_reads.append(read)
             rec.errors[label] += 0 if ok else 1
         await asyncio.sleep(rng.uniform(0.3, 0.9))
 
@@ -212,12 +218,15 @@ async def load_round(
     return rec
 
 
-def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0) -> str:
-    """p50 / p99 ms of the reads started in each ``bin_s`` of the rounds (pooled over the rounds)."""
+def by_time(rounds: list[tuple[Recorder, list[int]]], bin_s: float = 5.0, waits: bool = False) -> str:
+    """p50 / p99 ms of the reads started in each ``bin_s`` of the rounds (pooled over the rounds): their
+    latency, or (``waits``) their wait on the server."""
     bins: dict[int, list[float]] = defaultdict(list)
     for rec, _ in rounds:
         for read in rec.timed_reads:
-            bins[int(read.at_s // bin_s)].append(read.latency_s)
+            value = read.wait_s if waits else read.latency_s
+            if value is not None:
+                bins[int(read.at_s // bin_s)].append(value)
     return ", ".join(
         f"{k * bin_s:g}-{(k + 1) * bin_s:g} s {percentile(v, 0.5):.0f}/{percentile(v, 0.99):.0f} ms (n {len(v)})"
         for k, v in sorted(bins.items())
@@ -332,6 +341,13 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
             f"({len(reads)} requests); both workers running in {busy:.0%} of {len(samples)} samples"
         )
         print(f"{name}: reads by time since the round's start (when the streams open): " + by_time(results[name]))
+        waits = [read.wait_s for rec, _ in results[name] for read in rec.timed_reads if read.wait_s is not None]
+        if waits:  # the rest of the latency is the users' client itself (load_waits.py)
+            print(
+                f"{name}: the reads' wait on the server (request begun to answer read, httpx trace) p50 "
+                f"{percentile(waits, 0.5):.1f} ms, p99 {percentile(waits, 0.99):.1f} ms ({len(waits)} reads); "
+                "by time: " + by_time(results[name], waits=True)
+            )
         cpu_s = sum(rec.api_cpu_s for rec, _ in results[name])
         events = sum(len(rec.latencies.get("sse events (count)", [])) for rec, _ in results[name])
         # CPU per read hardly depends on how loaded the machine is (unlike the latencies): a before/after
@@ -355,13 +371,14 @@ def write_reads(results: dict[str, list[tuple[Recorder, list[int]]]], path: Path
     up with times another process logs with ``time.monotonic()`` (a profiler, a probe in the API)."""
     with path.open("w", encoding="utf-8", newline="") as out:
         rows = csv.writer(out)
-        rows.writerow(["code", "round", "at_s", "monotonic_s", "latency_ms", "app_ms", "route"])
+        rows.writerow(["code", "round", "at_s", "monotonic_s", "latency_ms", "app_ms", "wait_ms", "route"])
         for name, rounds in results.items():
             for index, (rec, _) in enumerate(rounds):
                 for read in rec.timed_reads:
                     app_ms = "" if read.app_s is None else f"{read.app_s * 1e3:.2f}"
+                    wait_ms = "" if read.wait_s is None else f"{read.wait_s * 1e3:.2f}"
                     at = f"{read.at_s:.4f}", f"{rec.opened + read.at_s:.4f}"
-                    rows.writerow([name, index, *at, f"{read.latency_s * 1e3:.2f}", app_ms, read.route])
+                    rows.writerow([name, index, *at, f"{read.latency_s * 1e3:.2f}", app_ms, wait_ms, read.route])
 
 
 def worker_tasks(team: Topology) -> list[int]:

@@ -12,12 +12,13 @@ from urllib.parse import quote
 from fastapi import Depends, Header, HTTPException, Request
 from sqlalchemy import Engine
 from sqlalchemy.exc import SQLAlchemyError
+from sqlalchemy.orm import Session
 from starlette.requests import HTTPConnection
 
 from telasto.api.deps import EngineDep, SettingsDep, resolve_principal, resolve_principal_without_hop
 from telasto.auth import service as auth_service
-from telasto.auth.access import Principal, bind_scope
-from telasto.auth.constants import USER_HEADER
+from telasto.auth.access import Principal, Scope, bind_scope
+from telasto.auth.constants import DEFAULT_PROJECT, USER_HEADER
 from telasto.db.session import open_session
 
 Kind = Literal["job", "study", "assembly", "ensemble"]
@@ -53,7 +54,7 @@ def can_see(engine: Engine, principal: Principal, kind: Kind, key: str, project:
 
     try:
         with open_session(engine) as session:
-            bind_scope(session, auth_service.scope_for(session, principal, project))
+            bind_scope(session, _scope_to_see(session, principal, kind, project))
             if kind == "job":
                 jobs.get(session, int(key))
             elif kind == "study":
@@ -67,6 +68,15 @@ def can_see(engine: Engine, principal: Principal, kind: Kind, key: str, project:
     except (jobs.JobError, studies.StudyError, library.LibraryError, ValueError):
         return False
     return True
+
+
+def _scope_to_see(session: Session, principal: Principal, kind: Kind, project: str | None) -> Scope:
+    """The scope ``can_see`` reads with. A job, study or ensemble is found by its id, and whether it may be read
+    depends on the principal's roles alone (``Scope.can``), not on the project a scope names: no query for
+    that project (one of the run page's two queries). An assembly is found by its name in ``project``."""
+    if kind == "assembly":
+        return auth_service.scope_for(session, principal, project)
+    return Scope(principal, None, DEFAULT_PROJECT, False)
 
 
 def connection_principal(connection: HTTPConnection, engine: Engine) -> Principal | None:
