@@ -149,22 +149,36 @@ def test_the_one_token_query_gives_every_membership_and_none(world: World) -> No
     assert revoked is None
 
 
-def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, monkeypatch: pytest.MonkeyPatch) -> None:
+@pytest.fixture
+def now(monkeypatch: pytest.MonkeyPatch) -> list[float]:
+    """The streams' clock (``time.monotonic`` in the jobs router), moved by hand."""
+    from telasto.api.routers import jobs as jobs_router
+
+    clock = [1000.0]
+    monkeypatch.setattr(jobs_router.time, "monotonic", lambda: clock[0])
+    return clock
+
+
+@pytest.fixture
+def looked(monkeypatch: pytest.MonkeyPatch) -> list[str]:
+    """The secrets of every token look-up (``service.principal_and_scope``) made from here on."""
+    seen: list[str] = []
+    real = service.principal_and_scope
+
+    def counted(session: Session, secret: str, project: str | None) -> Any:
+        seen.append(secret)
+        return real(session, secret, project)
+
+    monkeypatch.setattr(service, "principal_and_scope", counted)
+    return seen
+
+
+def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, now: list[float], looked: list[str]) -> None:
     """StreamAccess re-checks the token every ACCESS_RECHECK_S, not at every 0.2 s poll; a revoked token ends it."""
     from telasto.api.routers import jobs as jobs_router
     from telasto.auth.access import SYSTEM_SCOPE, scope_of
     from telasto_jobs.errors import JobNotFoundError
 
-    now = [1000.0]
-    monkeypatch.setattr(jobs_router.time, "monotonic", lambda: now[0])
-    looked: list[str] = []
-    real = service.principal_and_scope
-
-    def counted(session: Session, secret: str, project: str | None) -> Any:
-        looked.append(secret)
-        return real(session, secret, project)
-
-    monkeypatch.setattr(service, "principal_and_scope", counted)
     with world.session() as session:
         token, secret = service.create_token(session, "mia", "stream")
     access = jobs_router.StreamAccess(SYSTEM_SCOPE, secret, checked_at=now[0])
@@ -183,23 +197,13 @@ def test_a_stream_looks_its_token_up_at_most_once_a_second(world: World, monkeyp
 
 
 def test_streams_of_one_token_share_their_recheck_through_the_apps_cache(
-    world: World, monkeypatch: pytest.MonkeyPatch
+    world: World, now: list[float], looked: list[str]
 ) -> None:
     """Twenty streams of one user re-check their token through the app's cache: one look-up, not one each."""
     from telasto.api.routers import jobs as jobs_router
     from telasto.auth.access import SYSTEM_SCOPE, scope_of
     from telasto.auth.principal_cache import PrincipalCache
 
-    now = [1000.0]
-    monkeypatch.setattr(jobs_router.time, "monotonic", lambda: now[0])
-    looked: list[str] = []
-    real = service.principal_and_scope
-
-    def counted(session: Session, secret: str, project: str | None) -> Any:
-        looked.append(secret)
-        return real(session, secret, project)
-
-    monkeypatch.setattr(service, "principal_and_scope", counted)
     cache = PrincipalCache()
     cache.set_live(True)  # as the app's listener does while it listens
     with world.session() as session:
