@@ -13,7 +13,9 @@ before/after comparison shares the machine's load. Prints p50/p99 per route and 
 ``telasto serve --processes N`` does; ``--reads-csv FILE`` writes every read, to see when the slow ones came;
 ``--ramp-s S`` starts the users and their streams at seeded moments within S s (default 0: all at once).
 Each read's latency is also split into the users' client's own stall and the wait on the server
-(``load_waits.py``): with every user starting at once, the client is a large part of the latency.
+(``load_waits.py``): with every user starting at once, the client is a large part of the latency. The users
+and the streams are aiohttp clients, and the bench prints their CPU time: they share the cores with the
+server, and httpx cost about as much CPU per read as the API itself (docs/jobs.md, Load, eighth pass).
 
     PYTHONPATH=tests python bench/bench_load.py [--users 20] [--seconds 30] [--rounds 2] [--baseline /tmp/base]
 
@@ -39,19 +41,18 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any, NamedTuple
 
+import aiohttp
 import httpx
 from faults.servers import PrivatePostgres, PrivateRedis
 from jobs.topology import Topology
-from load_waits import ReadTrace
+from load_waits import ReadTrace, client_session
 from telasto.db.session import upgrade_database
 
 REPO = Path(__file__).resolve().parents[1]
 
 ASSEMBLY = "thesis-sled-type1"
-# Idle connections are dropped before uvicorn's 5 s keep-alive timeout: at httpx's default (also 5 s) a request
-# sent on a connection the server was closing at that moment failed with ReadError (1 in ~2000 reads, in either
-# code's rounds); a browser retries such a GET by itself, this client would count it as a failed request.
-KEEPALIVE_S = 2.0
+# What an aiohttp request can raise (a refused or dropped connection, a bad answer, the 30 s timeout).
+CLIENT_ERRORS = (aiohttp.ClientError, asyncio.TimeoutError)
 LONG_RUN = {"assembly": ASSEMBLY, "speed_kmh": 25.0, "end_time_s": 120.0, "reuse": False}
 
 
@@ -93,9 +94,11 @@ class Recorder:
         self.timed_reads: list[Read] = []  # every read, by its time since the round's start
         self.server_s: list[float] = []  # the app's own time of each read (its Server-Timing header), s
         self.api_cpu_s = 0.0  # the API process's CPU time over the round (reads and streams), s
+        self.users_cpu_s = 0.0  # the load generator's: the users' client (this process) and the streams'
+        self.streams_cpu_s = 0.0
 
 
-def server_time_s(answer: httpx.Response) -> float | None:
+def server_time_s(answer: aiohttp.ClientResponse) -> float | None:
     """The app's time to the answer (``Server-Timing: app;dur=<ms>``, api/server_timing.py), or None (a
     baseline without the header)."""
     for part in answer.headers.get("server-timing", "").split(","):
@@ -113,7 +116,12 @@ def arrivals(users: int, ramp_s: float, seed: int) -> list[float]:
 
 
 async def browse(
-    client: httpx.AsyncClient, rng: random.Random, job_ids: list[int], until: float, rec: Recorder, delay_s: float
+    client: aiohttp.ClientSession,
+    rng: random.Random,
+    job_ids: list[int],
+    until: float,
+    rec: Recorder,
+    delay_s: float,
 ) -> None:
     await asyncio.sleep(delay_s)
     while time.monotonic() < until:
@@ -122,13 +130,15 @@ async def browse(
             server = None
             trace = ReadTrace()
             try:
-                answer = await client.get(path, extensions={"trace": trace})
-                ok = answer.status_code == 200
+                async with client.get(path, trace_request_ctx=trace) as answer:
+                    await answer.read()
+                    trace.read()
+                ok = answer.status == 200
                 if (server := server_time_s(answer)) is not None:
                     rec.server_s.append(server)
                 if not ok:
-                    rec.failures[f"{label}: {answer.status_code}"] += 1
-            except httpx.HTTPError as exc:
+                    rec.failures[f"{label}: {answer.status}"] += 1
+            except CLIENT_ERRORS as exc:
                 ok = False
                 rec.failures[f"{label}: {type(exc).__name__}"] += 1
             rec.latencies[label].append(time.monotonic() - started)
@@ -138,24 +148,35 @@ async def browse(
         await asyncio.sleep(rng.uniform(0.3, 0.9))
 
 
-async def follow(client: httpx.AsyncClient, job_id: int, until: float, rec: Recorder, delay_s: float) -> None:
+# Every event's data line follows the line end of its ``event:`` line (api/live_events.py ``sse_frame``).
+EVENT_MARK = b"\ndata: "
+
+
+async def follow(client: aiohttp.ClientSession, job_id: int, until: float, rec: Recorder, delay_s: float) -> None:
     """One SSE stream held open (from ``delay_s``, its user's arrival); its time to the first event is recorded,
-    and every event counted."""
+    and every event counted.
+
+    The events are counted in the raw bytes, not parsed. Why: the bench's clients share the 2 cores with the
+    server, and a catch-up is megabytes per stream; decoding and splitting them into lines in Python made the
+    streams' process one of the busiest on the machine in a round's first second (a browser parses them in
+    its own process, on its own machine)."""
     await asyncio.sleep(delay_s)
     started = time.monotonic()
     try:
         url = f"/api/jobs/{job_id}/events?poses=latest"  # as the run page asks (run.js)
-        async with client.stream("GET", url, timeout=30) as stream:
-            first = True
-            async for line in stream.aiter_lines():
-                if line.startswith("data: "):
-                    if first:
-                        rec.latencies["sse first event"].append(time.monotonic() - started)
-                        first = False
-                    rec.latencies["sse events (count)"].append(0.0)
+        async with client.get(url, timeout=aiohttp.ClientTimeout(total=None, sock_read=30)) as stream:
+            tail, first = b"", True
+            async for chunk in stream.content.iter_any():
+                joined = tail + chunk
+                seen = joined.count(EVENT_MARK)  # a mark split between two chunks is found in the joined bytes
+                tail = joined[1 - len(EVENT_MARK) :]  # too short to hold a whole mark: none is counted twice
+                if seen and first:
+                    rec.latencies["sse first event"].append(time.monotonic() - started)
+                    first = False
+                rec.latencies["sse events (count)"].extend([0.0] * seen)
                 if time.monotonic() > until:
                     return
-    except httpx.HTTPError as exc:
+    except CLIENT_ERRORS as exc:
         rec.errors["sse first event"] += 1
         rec.failures[f"sse: {type(exc).__name__}"] += 1
 
@@ -166,8 +187,7 @@ async def follow_all(
     rec = Recorder()
     until = time.monotonic() + seconds
     rec.opened = time.monotonic()
-    limits = httpx.Limits(max_connections=len(delays) + 4, keepalive_expiry=KEEPALIVE_S)
-    async with httpx.AsyncClient(base_url=base_url, headers=headers, timeout=30, limits=limits) as client:
+    async with client_session(base_url, headers, len(delays) + 4) as client:
         await asyncio.gather(
             *(follow(client, job_ids[user % len(job_ids)], until, rec, delay) for user, delay in enumerate(delays))
         )
@@ -176,14 +196,16 @@ async def follow_all(
 
 def follow_in_process(
     base_url: str, headers: dict[str, str], job_ids: list[int], delays: list[float], seconds: float
-) -> tuple[dict[str, list[float]], dict[str, int], dict[str, int]]:
-    """The users' SSE streams, in a process of their own (latencies, errors, failures as plain dicts).
+) -> tuple[dict[str, list[float]], dict[str, int], dict[str, int], float]:
+    """The users' SSE streams, in a process of their own (latencies, errors, failures as plain dicts, and the
+    process's CPU time over them, s).
 
     Why a process: in the users' process the streams' catch-up (megabytes of pose frames per stream when it
     opens) kept its one event loop busy, and the page timers then counted that client-side parsing as the
     server's latency. Each browser tab has its own; the server gets the same requests either way."""
+    cpu_before = time.process_time()
     rec = asyncio.run(follow_all(base_url, headers, job_ids, delays, seconds))
-    return dict(rec.latencies), dict(rec.errors), dict(rec.failures)
+    return dict(rec.latencies), dict(rec.errors), dict(rec.failures), time.process_time() - cpu_before
 
 
 async def load_round(
@@ -197,18 +219,19 @@ async def load_round(
 ) -> Recorder:
     rec = Recorder()
     delays = arrivals(users, ramp_s, seed)
+    cpu_before = time.process_time()
     following = asyncio.get_running_loop().run_in_executor(
         streams, follow_in_process, team.base_url, team.headers, job_ids, delays, seconds
     )
     until = time.monotonic() + seconds
-    limits = httpx.Limits(max_connections=users + 4, keepalive_expiry=KEEPALIVE_S)
-    async with httpx.AsyncClient(base_url=team.base_url, headers=team.headers, timeout=30, limits=limits) as client:
+    async with client_session(team.base_url, team.headers, users + 4) as client:
         tasks = [
             browse(client, random.Random(seed * 1000 + user), job_ids, until, rec, delays[user])
             for user in range(users)
         ]
         await asyncio.gather(*tasks)
-    latencies, errors, failures = await following
+    rec.users_cpu_s = time.process_time() - cpu_before
+    latencies, errors, failures, rec.streams_cpu_s = await following
     for name, values in latencies.items():
         rec.latencies[name].extend(values)
     for name, count in errors.items():
@@ -344,11 +367,14 @@ def print_table(results: dict[str, list[tuple[Recorder, list[int]]]], args: argp
         waits = [read.wait_s for rec, _ in results[name] for read in rec.timed_reads if read.wait_s is not None]
         if waits:  # the rest of the latency is the users' client itself (load_waits.py)
             print(
-                f"{name}: the reads' wait on the server (request begun to answer read, httpx trace) p50 "
+                f"{name}: the reads' wait on the server (request begun to answer read, aiohttp trace) p50 "
                 f"{percentile(waits, 0.5):.1f} ms, p99 {percentile(waits, 0.99):.1f} ms ({len(waits)} reads); "
                 "by time: " + by_time(results[name], waits=True)
             )
         cpu_s = sum(rec.api_cpu_s for rec, _ in results[name])
+        users_s = sum(rec.users_cpu_s for rec, _ in results[name])
+        streams_s = sum(rec.streams_cpu_s for rec, _ in results[name])
+        print(f"{name}: the load generator's CPU time: users {users_s:.1f} s, streams {streams_s:.1f} s")
         events = sum(len(rec.latencies.get("sse events (count)", [])) for rec, _ in results[name])
         # CPU per read hardly depends on how loaded the machine is (unlike the latencies): a before/after
         # figure that holds on a busy machine too; the streams' CPU is in it (their events are counted)

@@ -177,25 +177,51 @@ def principal_and_scope(request: Request, settings: Settings, session: Session, 
     return through_cache(request, token, project, lambda: auth_service.principal_and_scope(session, token, project))
 
 
-async def get_request_session(engine: EngineDep) -> AsyncIterator[Session]:
+async def get_request_session(request: Request, engine: EngineDep) -> AsyncIterator[Session]:
     """The request's one database session: the principal's look-up, the scope's and the handler's work share
     it (one pooled connection), instead of a session each.
 
-    ``async``: a session opens no connection until its first query, so it is made on the event loop; only its
-    close, which hands the connection back with a ROLLBACK (a round trip), goes to a worker thread. Why: a sync
-    generator dependency costs two thread-pool hops (enter and exit), and under load each hop waits for a
-    thread and then for the GIL, milliseconds per request."""
-    session = open_session(engine)
+    ``async``: a session opens no connection until its first query, so it is made on the event loop. A read
+    on PostgreSQL runs in autocommit (``reading_engine``): no BEGIN before its first query and no ROLLBACK at
+    its close, which then has no I/O and stays on the loop too. A write's close hands the connection back
+    with a ROLLBACK (a round trip) in a worker thread. Why: a sync generator dependency costs two thread-pool
+    hops (enter and exit), and under load each hop and each round trip waits for a thread and the GIL."""
+    reads = request.method in SAFE_METHODS and engine.dialect.name == "postgresql"
+    session = open_session(reading_engine(request.app, engine) if reads else engine)
     try:
         yield session
     finally:
-        if session.in_transaction():
+        if session.in_transaction() and not reads:
             with anyio.CancelScope(shield=True):  # a client gone mid-request still gets its connection back
                 await anyio.to_thread.run_sync(session.close)
         else:
-            session.close()
+            session.close()  # nothing to roll back: no I/O
 
 
+def reading_engine(app: Any, engine: Engine) -> Engine:
+    """``engine`` (its pool) with its PostgreSQL connections in autocommit, for the reads of safe-method
+    requests (SQLite's engine as it is); made once per app and engine (kept on ``app.state``: ~70 us each).
+
+    Why it is the same answer: PostgreSQL's default isolation, read committed, gives each statement its own
+    snapshot whether or not the statements share a transaction, and a read takes no locks to keep. What it
+    saves is two round trips per read (psycopg's BEGIN before the first query, the ROLLBACK at the close).
+    A write made in such a request would commit at once: the safe methods make none."""
+    if engine.dialect.name != "postgresql":
+        return engine
+    kept = getattr(app.state, "reading_engine", None)
+    if kept is not None and kept[0] is engine:
+        return kept[1]  # type: ignore[no-any-return]
+    reading = engine.execution_options(isolation_level="AUTOCOMMIT")
+    app.state.reading_engine = (engine, reading)
+    return reading
+
+
+async def get_reading_engine(request: Request, engine: EngineDep) -> Engine:
+    """The app's engine for a route that only reads (pages' checks, event streams): see ``reading_engine``."""
+    return reading_engine(request.app, engine)
+
+
+ReadingEngineDep = Annotated[Engine, Depends(get_reading_engine)]
 RequestSession = Annotated[Session, Depends(get_request_session)]
 
 

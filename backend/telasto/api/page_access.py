@@ -15,7 +15,7 @@ from sqlalchemy.exc import SQLAlchemyError
 from sqlalchemy.orm import Session
 from starlette.requests import HTTPConnection
 
-from telasto.api.deps import EngineDep, SettingsDep, resolve_principal, resolve_principal_without_hop
+from telasto.api.deps import ReadingEngineDep, SettingsDep, resolve_principal, resolve_principal_without_hop
 from telasto.auth import service as auth_service
 from telasto.auth.access import Principal, Scope, bind_scope
 from telasto.auth.constants import DEFAULT_PROJECT, USER_HEADER
@@ -27,7 +27,7 @@ Kind = Literal["job", "study", "assembly", "ensemble"]
 async def page_principal(
     request: Request,
     settings: SettingsDep,
-    engine: EngineDep,
+    engine: ReadingEngineDep,
     user_label: Annotated[str | None, Header(alias=USER_HEADER, max_length=200)] = None,
 ) -> Principal:
     """The principal of a page request; without one (team mode) a redirect to the log-in page."""

@@ -24,8 +24,8 @@ from telasto_jobs.interface import JobError, JobNotFoundError, JobQueue, Resolve
 
 from telasto.api.deps import (
     CurrentUser,
-    EngineDep,
     PrincipalDep,
+    ReadingEngineDep,
     SessionDep,
     SettingsDep,
     SubmissionRate,
@@ -354,7 +354,7 @@ def job_events(
     job_id: IdPath,
     request: Request,
     session: SessionDep,
-    engine: EngineDep,
+    engine: ReadingEngineDep,
     principal: PrincipalDep,
     after: Annotated[int, Query(ge=0, le=MAX_DB_INT)] = 0,
     last_event_id: Annotated[int | None, Header(alias="Last-Event-ID", ge=0, le=MAX_DB_INT)] = None,

@@ -27,7 +27,7 @@ from fastapi import APIRouter, HTTPException, Request, WebSocket, WebSocketDisco
 from fastapi.responses import FileResponse, HTMLResponse, RedirectResponse, Response
 
 from telasto import __version__
-from telasto.api.deps import EngineDep, engine_of, request_token
+from telasto.api.deps import ReadingEngineDep, engine_of, request_token
 from telasto.api.one_hop import OneHopRoute
 from telasto.api.page_access import PageLogin, PagePrincipal, can_see, connection_principal
 from telasto.auth.constants import USER_HEADER
@@ -98,7 +98,7 @@ async def runs_page() -> str:
 
 
 @pages.get("/runs/{job_id}", response_class=HTMLResponse)
-def run_page(job_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLResponse:
+def run_page(job_id: str, principal: PagePrincipal, engine: ReadingEngineDep) -> HTMLResponse:
     """The run's page; an id that is not a run this principal can read gets the friendly 404 page."""
     if not job_id.isdigit() or len(job_id) > 12 or can_see(engine, principal, "job", job_id) is False:
         return not_found_page(f"There is no run {job_id[:40]}.", "/runs", "all runs")
@@ -116,7 +116,7 @@ async def studies_page() -> str:
 
 
 @pages.get("/studies/{study_id}", response_class=HTMLResponse)
-def study_page(study_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLResponse:
+def study_page(study_id: str, principal: PagePrincipal, engine: ReadingEngineDep) -> HTMLResponse:
     """The study's page at its stable URL; an id that is not a readable study gets a friendly 404 page."""
     if not study_id.isdigit() or len(study_id) > 12 or can_see(engine, principal, "study", study_id) is False:
         return not_found_page(f"There is no study {study_id[:40]}.", "/studies", "all studies")
@@ -124,7 +124,7 @@ def study_page(study_id: str, principal: PagePrincipal, engine: EngineDep) -> HT
 
 
 @pages.get("/ensembles/{ensemble_id}", response_class=HTMLResponse)
-def ensemble_page(ensemble_id: str, principal: PagePrincipal, engine: EngineDep) -> HTMLResponse:
+def ensemble_page(ensemble_id: str, principal: PagePrincipal, engine: ReadingEngineDep) -> HTMLResponse:
     """An ensemble's prediction band (docs/uncertainty.md); an id that is not a readable ensemble gets a 404."""
     readable = ensemble_id.isdigit() and len(ensemble_id) <= 12
     if not readable or can_see(engine, principal, "ensemble", ensemble_id) is False:
@@ -183,7 +183,7 @@ def viewer_root() -> RedirectResponse:
 
 
 @pages.get("/viewer/{path:path}")
-async def viewer_http(path: str, request: Request, principal: PagePrincipal, engine: EngineDep) -> Response:
+async def viewer_http(path: str, request: Request, principal: PagePrincipal, engine: ReadingEngineDep) -> Response:
     """The viser client page; a selection (``job/<id>``, ``assembly/<name>``, ``?job=``) becomes its socket.
 
     The client page itself is always served at ``/viewer/``; the selection travels in the websocket URL
