@@ -39,7 +39,8 @@ def client(seeded_postgres_engine: Engine) -> Iterator[TestClient]:
 
 
 def transaction_commands(sent: list[bytes]) -> list[str]:
-    return [c.decode().split()[0].upper() for c in sent if c.split()[:1] in ([b"BEGIN"], [b"COMMIT"], [b"ROLLBACK"])]
+    words = [command.split()[0].decode().upper() for command in sent if command.strip()]
+    return [word for word in words if word in ("BEGIN", "COMMIT", "ROLLBACK")]
 
 
 def test_reads_send_no_begin_and_no_rollback(client: TestClient, commands: list[bytes]) -> None:

@@ -186,12 +186,12 @@ async def get_request_session(request: Request, engine: EngineDep) -> AsyncItera
     its close, which then has no I/O and stays on the loop too. A write's close hands the connection back
     with a ROLLBACK (a round trip) in a worker thread. Why: a sync generator dependency costs two thread-pool
     hops (enter and exit), and under load each hop and each round trip waits for a thread and the GIL."""
-    reads = request.method in SAFE_METHODS and engine.dialect.name == "postgresql"
-    session = open_session(reading_engine(request.app, engine) if reads else engine)
+    bind = reading_engine(request.app, engine) if request.method in SAFE_METHODS else engine
+    session = open_session(bind)
     try:
         yield session
     finally:
-        if session.in_transaction() and not reads:
+        if session.in_transaction() and bind is engine:  # not in autocommit: a ROLLBACK to send
             with anyio.CancelScope(shield=True):  # a client gone mid-request still gets its connection back
                 await anyio.to_thread.run_sync(session.close)
         else:
